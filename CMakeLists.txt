@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(rayform VERSION 0.1.0 DESCRIPTION "Ray/transformed-geometry intersection, fast and exact" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# ISO mode, not gnu++17: GCC then does not contract a*b+c into FMAs behind our back, which would
+# make results depend on the build and break the error bounds derived for the kernel.
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()
+
+option(RAYFORM_BUILD_REFERENCE "Build the exact reference (needs CGAL, GMP, MPFR, Boost)" ON)
+option(RAYFORM_BUILD_TOOLS "Build the rayform command-line tool" ON)
+option(RAYFORM_BUILD_TESTS "Build the unit and property tests" ${PROJECT_IS_TOP_LEVEL})
+option(RAYFORM_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(RAYFORM_NATIVE "Compile the project's own code for this CPU (-march=native): hardware FMA" ON)
+option(RAYFORM_WERROR "Treat warnings in the project's own code as errors" OFF)
+
+include(cmake/warnings.cmake)
+
+add_subdirectory(kernel)
+if(RAYFORM_BUILD_REFERENCE)
+  add_subdirectory(reference)
+endif()
+if(RAYFORM_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(RAYFORM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RAYFORM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

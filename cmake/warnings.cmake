@@ -1,0 +1,10 @@
+# Private build settings for the project's own targets: warnings (optionally as errors), strict
+# floating point, and the CPU target. Third-party headers come in as SYSTEM and are not warned about.
+add_library(rayform_build_settings INTERFACE)
+target_compile_options(rayform_build_settings INTERFACE
+  -Wall -Wextra -Wpedantic -Wconversion -Wshadow
+  $<$<BOOL:${RAYFORM_WERROR}>:-Werror>
+  -ffp-contract=off)
+if(RAYFORM_NATIVE)
+  target_compile_options(rayform_build_settings INTERFACE -march=native)
+endif()

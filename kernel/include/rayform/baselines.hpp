@@ -1,0 +1,50 @@
+// Baselines kept only to be measured against: the textbook quadratic and the course notes' normal.
+#pragma once
+
+#include <cmath>
+#include <optional>
+
+#include "rayform/instance.hpp"
+#include "rayform/shapes/sphere.hpp"
+
+namespace rayform::baseline {
+
+/// BASELINE, not for use: roots of the unit sphere from the textbook b² − 4ac and
+/// (−b ± √Δ)/2a, which loses digits to cancellation for far origins and near tangency.
+template <class T>
+std::optional<RootPair<T>> textbook_sphere_roots(const Vector3<T>& o, const Vector3<T>& v) {
+  const T a = v.dot(v);
+  const T b = T(2) * o.dot(v);
+  const T c = o.dot(o) - T(1);
+  const T discriminant = b * b - T(4) * a * c;
+  if (!(discriminant >= T(0))) return std::nullopt;
+  const T root = std::sqrt(discriminant);
+  return RootPair<T>{(-b - root) / (T(2) * a), (-b + root) / (T(2) * a)};
+}
+
+/// BASELINE: transformed sphere by the textbook quadratic; the normal is right (inverse transpose).
+inline std::optional<Hit> intersect_textbook(const Instance<Sphere>& instance, const Ray& ray) {
+  const Ray object_ray = to_object_space(instance.world_from_object, ray);
+  const auto roots = textbook_sphere_roots(object_ray.origin, object_ray.direction);
+  if (!roots) return std::nullopt;
+  const auto t = nearest_in_interval(*roots, ray.t_min, ray.t_max);
+  if (!t) return std::nullopt;
+  const Eigen::Vector3d object_point = at(object_ray, *t);
+  return Hit{*t, at(ray, *t), normal_to_world(instance.world_from_object, object_point),
+             object_point};
+}
+
+/// BASELINE, wrong by design: the course notes' method, which takes the normal to world space
+/// with M itself instead of the inverse transpose. Right only when M's linear part is a scaled
+/// rotation; 18.43° off on the architecture's worked example.
+template <class Shape>
+std::optional<Hit> intersect_seed(const Instance<Shape>& instance, const Ray& ray) {
+  const Ray object_ray = to_object_space(instance.world_from_object, ray);
+  const std::optional<ObjectHit<double>> found = instance.shape.intersect(object_ray);
+  if (!found) return std::nullopt;
+  const Transform::Matrix& forward = instance.world_from_object.world_from_object();
+  const Eigen::Vector3d normal = (forward.topLeftCorner<3, 3>() * found->normal).normalized();
+  return Hit{found->t, at(ray, found->t), normal, found->point};
+}
+
+}  // namespace rayform::baseline

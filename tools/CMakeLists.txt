@@ -1,0 +1,17 @@
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+
+# The case format and the variants, shared by the tool and the tests of the eval contract.
+add_library(rayform_cases STATIC cases.cpp variants.cpp example.cpp)
+target_include_directories(rayform_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rayform_cases
+  PUBLIC rayform::kernel nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt rayform_build_settings)
+if(TARGET rayform_reference)
+  target_link_libraries(rayform_cases PUBLIC rayform::reference)
+  target_compile_definitions(rayform_cases PUBLIC RAYFORM_HAVE_REFERENCE)
+endif()
+
+add_executable(rayform main.cpp)
+target_link_libraries(rayform PRIVATE rayform_cases CLI11::CLI11 rayform_build_settings)

@@ -1,0 +1,180 @@
+// Parsing and printing of the JSON-lines case format.
+#include "cases.hpp"
+
+#include <cmath>
+#include <istream>
+#include <ostream>
+
+namespace rayform::cases {
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void fail(const std::string& message) { throw CaseError(message); }
+
+double number(const json& value, const std::string& where) {
+  if (!value.is_number()) fail(where + " must be a number, got " + value.type_name());
+  const double x = value.get<double>();
+  if (!std::isfinite(x)) fail(where + " is not finite (overflows double)");
+  return x;
+}
+
+Eigen::Vector3d vector3(const json& value, const std::string& where) {
+  if (!value.is_array() || value.size() != 3) fail(where + " must be an array of 3 numbers");
+  return {number(value[0], where + "[0]"), number(value[1], where + "[1]"),
+          number(value[2], where + "[2]")};
+}
+
+const json& member(const json& object, const char* key, const std::string& where) {
+  const auto found = object.find(key);
+  if (found == object.end()) fail(where + " is missing \"" + key + "\"");
+  return *found;
+}
+
+Transform parse_matrix(const json& rows) {
+  if (!rows.is_array() || (rows.size() != 3 && rows.size() != 4)) {
+    fail("transform.matrix must be 3 or 4 rows of 4 numbers");
+  }
+  Transform::Matrix m = Transform::Matrix::Identity();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string where = "transform.matrix[" + std::to_string(i) + "]";
+    if (!rows[i].is_array() || rows[i].size() != 4) fail(where + " must be a row of 4 numbers");
+    for (std::size_t j = 0; j < 4; ++j) {
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          number(rows[i][j], where + "[" + std::to_string(j) + "]");
+    }
+  }
+  return Transform::from_matrix(m);
+}
+
+Transform parse_step(const json& step, const std::string& where) {
+  if (!step.is_object() || step.size() != 1) fail(where + " must be an object with one key");
+  const std::string& kind = step.begin().key();
+  const json& argument = step.begin().value();
+  if (kind == "translate") return Transform::translate(vector3(argument, where + ".translate"));
+  if (kind == "scale") {
+    if (argument.is_number()) {
+      const double s = number(argument, where + ".scale");
+      return Transform::scale({s, s, s});
+    }
+    return Transform::scale(vector3(argument, where + ".scale"));
+  }
+  if (kind == "rotate_x") return Transform::rotate_x_degrees(number(argument, where + ".rotate_x"));
+  if (kind == "rotate_y") return Transform::rotate_y_degrees(number(argument, where + ".rotate_y"));
+  if (kind == "rotate_z") return Transform::rotate_z_degrees(number(argument, where + ".rotate_z"));
+  fail(where + ": unknown transform step \"" + kind +
+       "\" (expected translate, scale, rotate_x, rotate_y, rotate_z)");
+}
+
+Ray parse_ray(const json& value) {
+  if (!value.is_object()) fail("ray must be an object");
+  for (const auto& item : value.items()) {
+    const std::string& key = item.key();
+    if (key != "origin" && key != "direction" && key != "t_min" && key != "t_max") {
+      fail("ray has an unknown field \"" + key + "\" (expected origin, direction, t_min, t_max)");
+    }
+  }
+  Ray ray;
+  ray.origin = vector3(member(value, "origin", "ray"), "ray.origin");
+  ray.direction = vector3(member(value, "direction", "ray"), "ray.direction");
+  if (value.contains("t_min")) ray.t_min = number(value["t_min"], "ray.t_min");
+  if (value.contains("t_max")) ray.t_max = number(value["t_max"], "ray.t_max");
+  if (const auto error = ray_error(ray)) fail(*error);
+  return ray;
+}
+
+AnyShape parse_shape(const json& value) {
+  if (!value.is_string()) fail("shape must be a string");
+  const std::string& name = value.get_ref<const std::string&>();
+  if (name == "sphere") return Sphere{};
+  if (name == "plane" || name == "disk" || name == "box" || name == "cylinder" || name == "cone" ||
+      name == "mesh") {
+    fail("shape \"" + name + "\" is not supported yet");
+  }
+  fail("unknown shape \"" + name + "\"");
+}
+
+}  // namespace
+
+Transform parse_transform(const json& value) {
+  try {
+    if (value.is_object()) {
+      if (value.size() == 1 && value.contains("matrix")) return parse_matrix(value["matrix"]);
+      fail("transform object must be {\"matrix\": [...]}; a list of steps is an array");
+    }
+    if (!value.is_array()) fail("transform must be an array of steps or {\"matrix\": ...}");
+    Transform result;
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      result = parse_step(value[i], "transform[" + std::to_string(i) + "]") * result;
+    }
+    return result;
+  } catch (const InvalidTransform& error) {
+    fail(std::string("invalid transform: ") + error.what());
+  }
+}
+
+Case parse_case(const json& value) {
+  if (!value.is_object()) fail("a case must be a JSON object");
+  Case result;
+  result.id = value.contains("id") ? value["id"] : json();
+  result.shape = parse_shape(member(value, "shape", "case"));
+  result.transform = parse_transform(member(value, "transform", "case"));
+  result.ray = parse_ray(member(value, "ray", "case"));
+  return result;
+}
+
+nlohmann::ordered_json answer_json(const json& id, const std::optional<Hit>& hit) {
+  nlohmann::ordered_json out;
+  out["id"] = id;
+  out["hit"] = hit.has_value();
+  if (hit) {
+    out["t"] = hit->t;
+    out["point"] = {hit->point.x(), hit->point.y(), hit->point.z()};
+    out["normal"] = {hit->normal.x(), hit->normal.y(), hit->normal.z()};
+  }
+  return out;
+}
+
+std::string dump_line(const nlohmann::ordered_json& value) {
+  return value.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::variant<Case, nlohmann::ordered_json> read_case(const std::string& line, long line_number) {
+  json id;
+  try {
+    const json value = json::parse(line);
+    if (value.is_object() && value.contains("id")) id = value["id"];
+    return parse_case(value);
+  } catch (const json::exception& error) {
+    return nlohmann::ordered_json{{"id", id}, {"line", line_number},
+                                  {"error", std::string("not valid JSON: ") + error.what()}};
+  } catch (const CaseError& error) {
+    return nlohmann::ordered_json{{"id", id}, {"line", line_number}, {"error", error.what()}};
+  }
+}
+
+long eval_stream(std::istream& in, std::ostream& out, const Evaluator& evaluate) {
+  long refused = 0;
+  long line_number = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    auto parsed = read_case(line, line_number);
+    nlohmann::ordered_json result;
+    if (auto* c = std::get_if<Case>(&parsed)) {
+      try {
+        result = answer_json(c->id, evaluate(*c));
+      } catch (const CaseError& error) {
+        result = {{"id", c->id}, {"line", line_number}, {"error", error.what()}};
+      }
+    } else {
+      result = std::get<nlohmann::ordered_json>(parsed);
+    }
+    if (result.contains("error")) ++refused;
+    out << dump_line(result) << '\n';
+  }
+  return refused;
+}
+
+}  // namespace rayform::cases

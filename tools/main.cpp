@@ -1,0 +1,50 @@
+// The `rayform` command-line tool: the worked example, JSON-lines evaluation and checks.
+#include <CLI/CLI.hpp>
+#include <fstream>
+#include <iostream>
+
+#include "cases.hpp"
+#include "example.hpp"
+#include "variants.hpp"
+
+namespace {
+
+/// Opens FILE, or standard input for "-"; returns nullptr with a message when it cannot.
+std::istream* open_input(const std::string& path, std::ifstream& file) {
+  if (path == "-") return &std::cin;
+  file.open(path);
+  if (!file) {
+    std::cerr << "rayform: cannot open " << path << "\n";
+    return nullptr;
+  }
+  return &file;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rayform: ray / transformed-primitive intersection, fast and exact"};
+  app.require_subcommand(1);
+
+  app.add_subcommand("example", "Print the architecture's worked example step by step");
+
+  auto* eval = app.add_subcommand("eval", "Evaluate JSON-lines cases, one result line per case");
+  std::string mode = "fast";
+  std::string input = "-";
+  eval->add_option("--mode", mode, "fast, or a baseline (textbook, seed), or exact (the reference)")
+      ->check(CLI::IsMember(rayform::cases::variant_names()));
+  eval->add_option("file", input, "JSON-lines file, or - for standard input");
+
+  CLI11_PARSE(app, argc, argv);
+
+  if (app.got_subcommand("example")) {
+    rayform::tools::print_worked_example(std::cout);
+    return 0;
+  }
+  std::ifstream file;
+  std::istream* in = open_input(input, file);
+  if (!in) return 2;
+  std::ios::sync_with_stdio(false);
+  const long refused = rayform::cases::eval_stream(*in, std::cout, rayform::cases::evaluator(mode));
+  return refused == 0 ? 0 : 1;
+}

@@ -1,0 +1,61 @@
+// Dispatch from a variant name and a case's shape to the kernel, a baseline or the reference.
+#include "variants.hpp"
+
+#include <stdexcept>
+
+#include "rayform/baselines.hpp"
+#ifdef RAYFORM_HAVE_REFERENCE
+#include "rayform/reference/reference.hpp"
+#endif
+
+namespace rayform::cases {
+namespace {
+
+std::optional<Hit> fast(const Case& c) {
+  return std::visit([&](const auto& shape) { return intersect(Instance{shape, c.transform}, c.ray); },
+                    c.shape);
+}
+
+std::optional<Hit> seed(const Case& c) {
+  return std::visit(
+      [&](const auto& shape) { return baseline::intersect_seed(Instance{shape, c.transform}, c.ray); },
+      c.shape);
+}
+
+std::optional<Hit> textbook(const Case& c) {
+  if (!std::holds_alternative<Sphere>(c.shape)) {
+    throw CaseError("the textbook baseline exists for spheres only");
+  }
+  return baseline::intersect_textbook(Instance<Sphere>{Sphere{}, c.transform}, c.ray);
+}
+
+#ifdef RAYFORM_HAVE_REFERENCE
+std::optional<Hit> exact(const Case& c) {
+  const auto answer = std::visit(
+      [&](const auto& shape) { return reference::intersect(shape, c.transform, c.ray); }, c.shape);
+  if (!answer.hit) return std::nullopt;
+  return answer.hit->rounded;
+}
+#endif
+
+}  // namespace
+
+std::vector<std::string> variant_names() {
+  std::vector<std::string> names{"fast", "textbook", "seed"};
+#ifdef RAYFORM_HAVE_REFERENCE
+  names.push_back("exact");
+#endif
+  return names;
+}
+
+Evaluator evaluator(const std::string& name) {
+  if (name == "fast") return fast;
+  if (name == "seed") return seed;
+  if (name == "textbook") return textbook;
+#ifdef RAYFORM_HAVE_REFERENCE
+  if (name == "exact") return exact;
+#endif
+  throw std::invalid_argument("unknown mode \"" + name + "\"");
+}
+
+}  // namespace rayform::cases
