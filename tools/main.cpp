@@ -35,7 +35,16 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(rayform::cases::variant_names()));
   eval->add_option("file", input, "JSON-lines file, or - for standard input");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::CallForAllHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::ParseError& error) {
+    app.exit(error);
+    return 2;  // every usage error, whatever CLI11's own code for it
+  }
 
   if (app.got_subcommand("example")) {
     rayform::tools::print_worked_example(std::cout);

@@ -1,0 +1,25 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(rayform_catch_main STATIC catch_main.cpp)
+target_link_libraries(rayform_catch_main PUBLIC Catch2::Catch2)
+
+# One executable per area; every Catch2 test case becomes its own CTest entry.
+function(rayform_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE rayform_catch_main rayform::kernel rayform_build_settings)
+  catch_discover_tests(${name} PROPERTIES LABELS unit)
+endfunction()
+
+rayform_add_test(test_transform test_transform.cpp)
+rayform_add_test(test_sphere test_sphere.cpp)
+
+if(TARGET rayform_cases)
+  rayform_add_test(test_cases test_cases.cpp)
+  target_link_libraries(test_cases PRIVATE rayform_cases)
+  # The tool's exit status contract: 0 all evaluated, 1 some refused, 2 usage error.
+  add_test(NAME rayform_eval_exit_status
+           COMMAND ${CMAKE_COMMAND} -DRAYFORM=$<TARGET_FILE:rayform> -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_exit_status.cmake)
+  set_tests_properties(rayform_eval_exit_status PROPERTIES LABELS unit)
+endif()

@@ -1,0 +1,135 @@
+// The eval contract: one answer per line in order, bad lines answered with errors, exact numbers.
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <sstream>
+
+#include "cases.hpp"
+#include "variants.hpp"
+
+using namespace rayform;
+using nlohmann::json;
+
+namespace {
+
+const char* const k_worked_example =
+    R"({"id":"a1","shape":"sphere","transform":[{"scale":[3,2,1]},{"rotate_z":45},)"
+    R"({"translate":[-3,1,0]}],"ray":{"origin":[3,4,0],"direction":[-2,-1,0],"t_min":0}})";
+
+struct EvalRun {
+  std::vector<json> results;
+  long refused;
+};
+
+EvalRun run_eval(const std::string& input) {
+  std::istringstream in(input);
+  std::ostringstream out;
+  const long refused = cases::eval_stream(in, out, cases::evaluator("fast"));
+  std::vector<json> results;
+  std::istringstream lines(out.str());
+  for (std::string line; std::getline(lines, line);) results.push_back(json::parse(line));
+  return {results, refused};
+}
+
+}  // namespace
+
+TEST_CASE("Eval, the worked example answers with the kernel's doubles", "[eval]") {
+  const auto run = run_eval(k_worked_example);
+  REQUIRE(run.results.size() == 1);
+  REQUIRE(run.refused == 0);
+  const json& r = run.results[0];
+  const auto kernel = intersect(
+      Instance{Sphere{}, Transform::translate({-3, 1, 0}) * Transform::rotate_z_degrees(45) *
+                             Transform::scale({3, 2, 1})},
+      Ray{{3, 4, 0}, {-2, -1, 0}});
+  REQUIRE(kernel);
+  CHECK(r["id"] == "a1");
+  CHECK(r["hit"] == true);
+  CHECK(r["t"].get<double>() == kernel->t);
+  for (int i = 0; i < 3; ++i) {
+    CHECK(r["point"][static_cast<std::size_t>(i)].get<double>() == kernel->point[i]);
+    CHECK(r["normal"][static_cast<std::size_t>(i)].get<double>() == kernel->normal[i]);
+  }
+}
+
+TEST_CASE("Eval, printed numbers read back to the same double", "[eval]") {
+  const double values[] = {0.1, 1.0 / 3.0, -0.0, 5e-324, 2.2250738585072014e-308,
+                           1.7976931348623157e308, 1.735088935932648, 123456789012345680.0,
+                           std::nextafter(1.0, 2.0), -std::nextafter(0.3, 0.0)};
+  for (double x : values) {
+    Hit hit{x, {x, -x, 0}, {0, 0, 1}, {0, 0, 0}};
+    const json back = json::parse(cases::dump_line(cases::answer_json("r", hit)));
+    const double t = back["t"].get<double>();
+    CAPTURE(x, cases::dump_line(cases::answer_json("r", hit)));
+    CHECK(std::memcmp(&t, &x, sizeof x) == 0);
+    CHECK(back["point"][1].get<double>() == -x);
+  }
+}
+
+TEST_CASE("Eval, each kind of bad line is answered in its place and the run goes on", "[eval]") {
+  const std::pair<std::string, std::string> bad[] = {
+      {"this is not json", "not valid JSON"},
+      {R"([1,2,3])", "must be a JSON object"},
+      {R"({"id":"s","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})", "missing \"shape\""},
+      {R"({"id":"s","shape":"teapot","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})", "unknown shape"},
+      {R"({"id":"s","shape":7,"transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})", "shape must be a string"},
+      {R"({"id":"s","shape":"sphere","ray":{"origin":[0,0,5],"direction":[0,0,-1]}})", "missing \"transform\""},
+      {R"({"id":"s","shape":"sphere","transform":[{"shear":1}],"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})", "unknown transform step"},
+      {R"({"id":"s","shape":"sphere","transform":[{"scale":[1,0,1]}],"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})", "singular"},
+      {R"({"id":"s","shape":"sphere","transform":{"matrix":[[1,0,0,0],[0,1,0,0],[0,0,0,0]]},"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})", "singular"},
+      {R"({"id":"s","shape":"sphere","transform":{"matrix":[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,1,1]]},"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})", "bottom row"},
+      {R"({"id":"s","shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,0]}})", "direction is zero"},
+      {R"({"id":"s","shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1],"t_min":2,"t_max":1}})", "t_min must be less than t_max"},
+      {R"({"id":"s","shape":"sphere","transform":[],"ray":{"origin":[0,"x",5],"direction":[0,0,-1]}})", "ray.origin[1] must be a number"},
+      {R"({"id":"s","shape":"sphere","transform":[],"ray":{"origin":[0,5],"direction":[0,0,-1]}})", "array of 3 numbers"},
+      {R"({"id":"s","shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1],"tmax":3}})", "unknown field \"tmax\""},
+      {R"({"id":"s","shape":"sphere","transform":[],"ray":{"origin":[0,0,1e999],"direction":[0,0,-1]}})", "not valid JSON"},
+  };
+  std::string input;
+  for (std::size_t i = 0; i < std::size(bad); ++i) {
+    input += std::string(k_worked_example) + "\n" + bad[i].first + "\n\n";
+  }
+  const auto run = run_eval(input);
+  REQUIRE(run.results.size() == 2 * std::size(bad));
+  CHECK(run.refused == static_cast<long>(std::size(bad)));
+  for (std::size_t i = 0; i < std::size(bad); ++i) {
+    const json& good = run.results[2 * i];
+    const json& refused = run.results[2 * i + 1];
+    CAPTURE(bad[i].first, refused.dump());
+    CHECK(good["hit"] == true);
+    REQUIRE(refused.contains("error"));
+    CHECK_THAT(refused["error"].get<std::string>(), Catch::Contains(bad[i].second));
+    // Input line numbers count the blank separator lines too: 3 per round, bad line second.
+    CHECK(refused["line"] == 3 * i + 2);
+  }
+}
+
+TEST_CASE("Eval, ids are echoed as given, even for refused lines", "[eval]") {
+  const auto run = run_eval(
+      R"({"id":17,"shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})"
+      "\n"
+      R"({"id":{"run":3},"shape":"cone","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})"
+      "\n"
+      R"({"shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,1]}})");
+  REQUIRE(run.results.size() == 3);
+  CHECK(run.results[0]["id"] == 17);
+  CHECK(run.results[0]["t"] == 4.0);
+  CHECK(run.results[1]["id"] == json{{"run", 3}});
+  CHECK(run.results[1].contains("error"));
+  CHECK(run.results[2]["id"].is_null());
+  CHECK(run.results[2]["hit"] == false);
+  CHECK_FALSE(run.results[2].contains("t"));
+}
+
+TEST_CASE("Eval, invalid UTF-8 is refused and the error line is still valid JSON", "[eval]") {
+  const std::string line = std::string(R"({"id":"bad)") + "\xC3\x28" + R"(","shape":"sphere"})";
+  const auto run = run_eval(line + "\n" + k_worked_example);
+  REQUIRE(run.results.size() == 2);
+  CHECK(run.results[0].contains("error"));
+  CHECK(run.results[1]["hit"] == true);
+}
+
+TEST_CASE("Eval, empty input gives no output and no refusal", "[eval]") {
+  const auto run = run_eval("");
+  CHECK(run.results.empty());
+  CHECK(run.refused == 0);
+}
