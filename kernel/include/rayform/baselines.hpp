@@ -9,6 +9,21 @@
 
 namespace rayform::baseline {
 
+/// The two roots of a quadratic, `near` ≤ `far` (equal for a tangent line).
+template <class T>
+struct RootPair {
+  T near;
+  T far;
+};
+
+/// The nearest of a root pair inside the open interval (t_min, t_max), if any.
+template <class T>
+std::optional<T> nearest_in_interval(const RootPair<T>& roots, T t_min, T t_max) {
+  if (roots.near > t_min && roots.near < t_max) return roots.near;
+  if (roots.far > t_min && roots.far < t_max) return roots.far;
+  return std::nullopt;
+}
+
 /// BASELINE, not for use: roots of the unit sphere from the textbook b² − 4ac and
 /// (−b ± √Δ)/2a, which loses digits to cancellation for far origins and near tangency.
 template <class T>

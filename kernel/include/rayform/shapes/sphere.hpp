@@ -4,44 +4,49 @@
 #include <cmath>
 #include <optional>
 
+#include "rayform/config.hpp"
 #include "rayform/object_hit.hpp"
 
 namespace rayform {
 
-/// The two parameters where a line meets a quadric, `near` ≤ `far` (equal for a tangent line).
+/// The perpendicular-distance discriminant of |o + t·v|² = 1: b² − a·c = a − |o × v|², where
+/// a = v·v, b = −o·v, c = o·o − 1 and |o × v|²/a is the squared distance of the centre from the
+/// line (Lagrange's identity; Hearn & Baker's form, Ray Tracing Gems ch. 7). Its rounding error
+/// is about u·(|o||v| + a) where b² − 4ac's is u·b² ≈ u·|o|²|v|²: for an origin k radii away the
+/// textbook form loses k times more. It needs no division, so a miss is known early.
 template <class T>
-struct RootPair {
-  T near;
-  T far;
-};
-
-/// Roots of |o + t·v|² = 1 for an object-space line, or nothing when the line misses.
-/// Uses the perpendicular-distance discriminant b² − a·c = a·(1 − |l|²), where l = o − (o·v/a)·v
-/// is the line's closest approach to the centre: it does not cancel catastrophically for far
-/// origins the way b² − 4ac does, and the stable pair t₀ = c/q, t₁ = q/a with q = b + sign(b)√(b²−ac)
-/// avoids subtracting nearly equal numbers (Press et al., Numerical Recipes §5.6; Haines et al.,
-/// "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems ch. 7).
-/// A NaN anywhere gives nothing: every test is written so that NaN fails it.
-template <class T>
-std::optional<RootPair<T>> unit_sphere_roots(const Vector3<T>& o, const Vector3<T>& v) {
-  const T a = v.dot(v);
-  const T b = -o.dot(v);
-  const Vector3<T> l = o + (b / a) * v;
-  const T discriminant = T(1) - l.squaredNorm();
-  if (!(discriminant >= T(0))) return std::nullopt;
-  const T c = o.dot(o) - T(1);
-  const T q = b + std::copysign(std::sqrt(a * discriminant), b);
-  if (q == T(0)) return RootPair<T>{T(0), T(0)};  // tangent at t = 0: c = 0 too
-  const T t0 = c / q;
-  const T t1 = q / a;
-  return t0 <= t1 ? RootPair<T>{t0, t1} : RootPair<T>{t1, t0};
+RAYFORM_INLINE T unit_sphere_discriminant(const Vector3<T>& o, const Vector3<T>& v) {
+  const T x = o.y() * v.z() - o.z() * v.y();
+  const T y = o.z() * v.x() - o.x() * v.z();
+  const T z = o.x() * v.y() - o.y() * v.x();
+  return v.dot(v) - (x * x + y * y + z * z);
 }
 
-/// The nearest of a root pair inside the open interval (t_min, t_max), if any.
+/// The nearest root of |o + t·v|² = 1 in the open interval (t_min, t_max), for an object-space
+/// line, or nothing. The stable pair t₀ = c/q, t₁ = q/a with q = b + sign(b)·√(b² − ac) never
+/// subtracts nearly equal numbers (Press et al., Numerical Recipes §5.6). |q| ≥ |b|, so q/a is
+/// the root of larger magnitude and the sign of q says which root is nearer: the far root's
+/// division is done only when the near one is outside the interval. A NaN anywhere gives
+/// nothing: every test fails on NaN.
 template <class T>
-std::optional<T> nearest_in_interval(const RootPair<T>& roots, T t_min, T t_max) {
-  if (roots.near > t_min && roots.near < t_max) return roots.near;
-  if (roots.far > t_min && roots.far < t_max) return roots.far;
+RAYFORM_INLINE std::optional<T> unit_sphere_nearest_root(const Vector3<T>& o, const Vector3<T>& v,
+                                                         T t_min, T t_max) {
+  const T discriminant = unit_sphere_discriminant(o, v);
+  if (!(discriminant >= T(0))) return std::nullopt;
+  const T a = v.dot(v);
+  const T b = -o.dot(v);
+  const T c = o.dot(o) - T(1);
+  const T q = b + std::copysign(std::sqrt(discriminant), b);
+  const auto inside = [&](T t) { return t > t_min && t < t_max; };
+  if (q > T(0)) {
+    if (const T near = c / q; inside(near)) return near;
+    if (const T far = q / a; inside(far)) return far;
+  } else if (q < T(0)) {
+    if (const T near = q / a; inside(near)) return near;
+    if (const T far = c / q; inside(far)) return far;
+  } else if (q == T(0) && inside(T(0))) {
+    return T(0);  // b = 0 and a tangent line: the double root is at t = 0 (c = 0 too)
+  }
   return std::nullopt;
 }
 
@@ -53,9 +58,7 @@ struct Sphere {
   /// unnormalised).
   template <class T>
   std::optional<ObjectHit<T>> intersect(const BasicRay<T>& ray) const {
-    const auto roots = unit_sphere_roots(ray.origin, ray.direction);
-    if (!roots) return std::nullopt;
-    const auto t = nearest_in_interval(*roots, ray.t_min, ray.t_max);
+    const auto t = unit_sphere_nearest_root(ray.origin, ray.direction, ray.t_min, ray.t_max);
     if (!t) return std::nullopt;
     const Vector3<T> point = at(ray, *t);
     return ObjectHit<T>{*t, point, point};
@@ -64,8 +67,7 @@ struct Sphere {
   /// Object space: whether any hit lies in (t_min, t_max). Computes no point and no normal.
   template <class T>
   bool occluded(const BasicRay<T>& ray) const {
-    const auto roots = unit_sphere_roots(ray.origin, ray.direction);
-    return roots && nearest_in_interval(*roots, ray.t_min, ray.t_max);
+    return unit_sphere_nearest_root(ray.origin, ray.direction, ray.t_min, ray.t_max).has_value();
   }
 };
 

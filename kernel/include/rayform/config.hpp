@@ -1,0 +1,11 @@
+// Compiler-specific attributes of the kernel, behind RAYFORM_ macros.
+#pragma once
+
+/// Forces inlining of the small functions on the per-ray path. GCC otherwise keeps the sphere's
+/// root solver out of line (it is a template with several returns), and the call costs more
+/// than the arithmetic it wraps.
+#if defined(__GNUC__) || defined(__clang__)
+#define RAYFORM_INLINE inline __attribute__((always_inline))
+#else
+#define RAYFORM_INLINE inline
+#endif
