@@ -1,11 +1,11 @@
 // Micro-benchmarks of the transformed sphere: fast kernel against the textbook and seed baselines.
 #include <benchmark/benchmark.h>
 
-#include <random>
 #include <vector>
 
 #include "rayform/baselines.hpp"
 #include "rayform/rayform.hpp"
+#include "rayform_testing/random_cases.hpp"
 
 namespace {
 
@@ -16,29 +16,12 @@ struct SphereCase {
   Ray ray;
 };
 
-/// Benign cases: M = Tr·Rz·Ry·Rx·Sc with log-uniform scales in [0.1, 10], rays from about ten
-/// object sizes away aimed at a random point of the object's bounding region (most hit).
-std::vector<SphereCase> benign_cases(std::size_t count) {
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> unit(-1, 1), angle(-3.2, 3.2), log_scale(-2.3, 2.3);
-  std::vector<SphereCase> cases;
-  for (std::size_t i = 0; i < count; ++i) {
-    const Eigen::Vector3d scale(std::exp(log_scale(rng)), std::exp(log_scale(rng)),
-                                std::exp(log_scale(rng)));
-    const Eigen::Vector3d centre(10 * unit(rng), 10 * unit(rng), 10 * unit(rng));
-    const Transform m = Transform::translate(centre) * Transform::rotate_z(angle(rng)) *
-                        Transform::rotate_y(angle(rng)) * Transform::rotate_x(angle(rng)) *
-                        Transform::scale(scale);
-    const Eigen::Vector3d target = centre + scale.maxCoeff() * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-    const Eigen::Vector3d origin =
-        centre + 10 * scale.maxCoeff() * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
-    cases.push_back({{Sphere{}, m}, {origin, target - origin}});
-  }
-  return cases;
-}
-
 const std::vector<SphereCase>& cases() {
-  static const std::vector<SphereCase> all = benign_cases(4096);
+  static const std::vector<SphereCase> all = [] {
+    std::vector<SphereCase> result;
+    for (const auto& c : testing::benign_cases(4096, 42)) result.push_back({{Sphere{}, c.transform}, c.ray});
+    return result;
+  }();
   return all;
 }
 

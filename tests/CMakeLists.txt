@@ -23,3 +23,8 @@ if(TARGET rayform_cases)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_exit_status.cmake)
   set_tests_properties(rayform_eval_exit_status PROPERTIES LABELS unit)
 endif()
+
+if(TARGET rayform_reference)
+  rayform_add_test(test_reference test_reference.cpp)
+  target_link_libraries(test_reference PRIVATE rayform::reference rayform_testing)
+endif()

@@ -6,6 +6,9 @@
 #include "cases.hpp"
 #include "example.hpp"
 #include "variants.hpp"
+#ifdef RAYFORM_HAVE_REFERENCE
+#include "check.hpp"
+#endif
 
 namespace {
 
@@ -35,6 +38,15 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(rayform::cases::variant_names()));
   eval->add_option("file", input, "JSON-lines file, or - for standard input");
 
+#ifdef RAYFORM_HAVE_REFERENCE
+  auto* check = app.add_subcommand(
+      "check", "Compare a variant with the exact reference: one JSON line per case on stdout, "
+               "a summary table on stderr");
+  check->add_option("--mode", mode, "the variant to check (default fast)")
+      ->check(CLI::IsMember(rayform::cases::variant_names()));
+  check->add_option("file", input, "JSON-lines file, or - for standard input");
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {
@@ -54,6 +66,12 @@ int main(int argc, char** argv) {
   std::istream* in = open_input(input, file);
   if (!in) return 2;
   std::ios::sync_with_stdio(false);
+#ifdef RAYFORM_HAVE_REFERENCE
+  if (app.got_subcommand("check")) {
+    rayform::cases::check_stream(*in, std::cout, std::cerr, rayform::cases::evaluator(mode));
+    return 0;  // a measurement: disagreements are its result, not a failure
+  }
+#endif
   const long refused = rayform::cases::eval_stream(*in, std::cout, rayform::cases::evaluator(mode));
   return refused == 0 ? 0 : 1;
 }

@@ -1,0 +1,4 @@
+# Helpers shared by the tests, the property suites and the benchmarks (not installed).
+add_library(rayform_testing INTERFACE)
+target_include_directories(rayform_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rayform_testing INTERFACE rayform::kernel)
