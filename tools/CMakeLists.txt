@@ -3,7 +3,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 
 # The case format and the variants, shared by the tool and the tests of the eval contract.
-add_library(rayform_cases STATIC cases.cpp variants.cpp example.cpp)
+add_library(rayform_cases STATIC cases.cpp variants.cpp example.cpp suites.cpp)
 target_include_directories(rayform_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rayform_cases
   PUBLIC rayform::kernel nlohmann_json::nlohmann_json

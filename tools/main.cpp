@@ -5,6 +5,7 @@
 
 #include "cases.hpp"
 #include "example.hpp"
+#include "suites.hpp"
 #include "variants.hpp"
 #ifdef RAYFORM_HAVE_REFERENCE
 #include "check.hpp"
@@ -38,6 +39,14 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(rayform::cases::variant_names()));
   eval->add_option("file", input, "JSON-lines file, or - for standard input");
 
+  auto* generate = app.add_subcommand("generate", "Write a built-in, seeded suite of cases");
+  std::string suite = "benign";
+  std::size_t count = 10000;
+  std::uint64_t seed = 1;
+  generate->add_option("suite", suite, "suite name")->check(CLI::IsMember(rayform::cases::suite_names()));
+  generate->add_option("--cases", count, "number of cases")->check(CLI::PositiveNumber);
+  generate->add_option("--seed", seed, "random seed");
+
 #ifdef RAYFORM_HAVE_REFERENCE
   auto* check = app.add_subcommand(
       "check", "Compare a variant with the exact reference: one JSON line per case on stdout, "
@@ -60,6 +69,10 @@ int main(int argc, char** argv) {
 
   if (app.got_subcommand("example")) {
     rayform::tools::print_worked_example(std::cout);
+    return 0;
+  }
+  if (app.got_subcommand("generate")) {
+    rayform::cases::write_suite(std::cout, suite, count, seed);
     return 0;
   }
   std::ifstream file;
