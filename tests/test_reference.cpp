@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "rayform/reference/reference.hpp"
+#include "rayform_testing/fast_bounds.hpp"
 #include "rayform_testing/random_cases.hpp"
 
 using namespace rayform;
@@ -93,54 +94,6 @@ TEST_CASE("Reference, the worked example's t to 1e-30 against its closed form", 
   CHECK(is_nearest_double(a.hit->rounded.t, t));
 }
 
-namespace {
-
-/// ∞-norm bound on |fl(M⁻¹·x) − X·x|, X the exact inverse of the double M, x homogeneous.
-/// R = M·M⁻¹ − I computed in double carries gamma(5)·|M||M⁻¹| (a 4-term product and the
-/// subtraction); M⁻¹ = X(I + R) gives ‖X − M⁻¹‖ ≤ ‖M⁻¹‖‖R‖/(1 − ‖R‖); the product M⁻¹·x itself
-/// rounds by gamma(4)·|M⁻¹||x| (Higham §3.5).
-double object_space_error(const Transform& m, const Eigen::Vector4d& x) {
-  const Eigen::Matrix4d& f = m.world_from_object();
-  const Eigen::Matrix4d& g = m.object_from_world();
-  const auto norm = [](const Eigen::Matrix4d& a) { return a.cwiseAbs().rowwise().sum().maxCoeff(); };
-  const double rho = norm(f * g - Eigen::Matrix4d::Identity()) + gamma(5) * norm(f.cwiseAbs() * g.cwiseAbs());
-  const double inverse_error = norm(g) * rho / (1 - rho);
-  return inverse_error * x.cwiseAbs().maxCoeff() + gamma(4) * (g.cwiseAbs() * x.cwiseAbs()).maxCoeff();
-}
-
-struct FastBounds {
-  double tangency;  ///< |margin| above this: the fast kernel must decide hit/miss right
-  double t;         ///< |t_fast − t_exact| below this, when both hit
-};
-
-/// First-order bounds for the fast sphere (perturbation analysis of a·t² + 2b·t + c = 0 at a
-/// root, where ∂t/∂(o', v') = −p·(δo + t·δv)/(p·v') and |p·v'| = √D), doubled for the
-/// second-order terms. δo, δv: the object-space ray's error (object_space_error, ×√3 to go from
-/// ∞- to 2-norms). The kernel's own roundings: a, b, c within gamma(3) of their magnitudes
-/// a, |o||v|, |o|² + 1; the cross-product discriminant within gamma(8)·a·(1 + |o|²); q and the
-/// final division within gamma(3)·|t|.
-FastBounds fast_bounds(const testing::TransformedCase& c, const reference::Answer& a) {
-  const double o = a.object_origin_norm, v = a.object_direction_norm, root_d = a.sqrt_discriminant;
-  const double d_o = std::sqrt(3.0) * object_space_error(
-      c.transform, Eigen::Vector4d(c.ray.origin.x(), c.ray.origin.y(), c.ray.origin.z(), 1));
-  const double d_v = std::sqrt(3.0) * object_space_error(
-      c.transform, Eigen::Vector4d(c.ray.direction.x(), c.ray.direction.y(), c.ray.direction.z(), 0));
-  FastBounds bounds;
-  // ∂D from δo, δv relative to a·(1 + |o|²): ≤ 4·δv/|v| + δo (2|o|/(1 + |o|²) ≤ 1).
-  bounds.tangency = 2 * (4 * d_v / v + d_o + gamma(8));
-  if (!a.hit) return bounds;
-  const double t = std::abs(a.hit->rounded.t);
-  const double input = (d_o + t * d_v) / root_d;
-  const double discriminant = gamma(8) * (1 + o * o) / (2 * root_d);
-  const double b_term = gamma(3) * o * v * (1 + o * v / root_d) / (v * v);
-  const double c_term = gamma(3) * (o * o + 1) / (2 * root_d);
-  const double a_term = gamma(3) * ((o * o + 1) / (2 * root_d) + t);
-  bounds.t = 2 * (input + discriminant + b_term + c_term + a_term + gamma(3) * t);
-  return bounds;
-}
-
-}  // namespace
-
 TEST_CASE("Reference, the fast kernel agrees on 10^4 seeded benign cases within derived bounds",
           "[reference][kernel]") {
   const std::uint64_t seed = 20261212;
@@ -151,7 +104,7 @@ TEST_CASE("Reference, the fast kernel agrees on 10^4 seeded benign cases within 
     const auto& c = cases[i];
     const auto a = exact(c.transform, c.ray);
     const auto fast = intersect(Instance{Sphere{}, c.transform}, c.ray);
-    const FastBounds bounds = fast_bounds(c, a);
+    const testing::FastBounds bounds = testing::fast_bounds(c, a);
     CAPTURE(seed, i, c.transform.world_from_object(), c.ray.origin.transpose(),
             c.ray.direction.transpose(), a.tangency_margin, bounds.tangency);
     if (std::abs(a.tangency_margin) <= bounds.tangency) continue;
