@@ -13,16 +13,17 @@ using namespace rayform::properties;
 
 namespace {
 
-/// Elementwise |F1|·|F2|·…·|Fk| of a transform's steps (forward) followed by the inverses'
-/// magnitudes in reverse: what the rounding error of fl(M)·fl(M⁻¹) is proportional to.
-Eigen::Matrix4d chain_magnitude(const BuiltTransform& b) {
+/// Elementwise magnitudes of a transform's factor chain, |Fk|·…·|F1| and |F1⁻¹|·…·|Fk⁻¹|,
+/// multiplied in the order given: what the rounding error of fl(M)·fl(M⁻¹) (forward_first) or
+/// fl(M⁻¹)·fl(M) is proportional to.
+Eigen::Matrix4d chain_magnitude(const BuiltTransform& b, bool forward_first) {
   Eigen::Matrix4d forward = Eigen::Matrix4d::Identity(), inverse = Eigen::Matrix4d::Identity();
   for (const Step& s : b.steps) {
     const Transform t = step_transform(s);
     forward = t.world_from_object().cwiseAbs() * forward;
     inverse = inverse * t.object_from_world().cwiseAbs();
   }
-  return forward * inverse;
+  return forward_first ? Eigen::Matrix4d(forward * inverse) : Eigen::Matrix4d(inverse * forward);
 }
 
 /// Angle between two vectors, accurate for small angles.
@@ -67,10 +68,10 @@ TEST_CASE("Properties, M·M⁻¹ and M⁻¹·M are the identity within the chain
     // k steps give 2k factors, each entry within 2u of exact (cos, sin, 1/x), multiplied by
     // 4-term dot products: Higham Lemma 3.5 over the chain gives gamma(6·2k)·chain magnitude.
     const int k = static_cast<int>(b.steps.size());
-    const Eigen::Matrix4d bound = gamma(12 * k) * chain_magnitude(b);
-    RC_ASSERT(((f * g - Eigen::Matrix4d::Identity()).cwiseAbs().array() <= bound.array()).all());
-    RC_ASSERT(((g * f - Eigen::Matrix4d::Identity()).cwiseAbs().array() <=
-               (gamma(12 * k) * (g.cwiseAbs() * f.cwiseAbs()) + bound).array()).all());
+    const Eigen::Matrix4d forward_bound = gamma(12 * k) * chain_magnitude(b, true);
+    const Eigen::Matrix4d inverse_bound = gamma(12 * k) * chain_magnitude(b, false);
+    RC_ASSERT(((f * g - Eigen::Matrix4d::Identity()).cwiseAbs().array() <= forward_bound.array()).all());
+    RC_ASSERT(((g * f - Eigen::Matrix4d::Identity()).cwiseAbs().array() <= inverse_bound.array()).all());
   };
   rc::prop("seed order", [&] { check(*seed_order_transform()); });
   rc::prop("arbitrary order", [&] { check(*arbitrary_order_transform()); });

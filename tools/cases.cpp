@@ -153,27 +153,38 @@ std::variant<Case, nlohmann::ordered_json> read_case(const std::string& line, lo
   }
 }
 
-long eval_stream(std::istream& in, std::ostream& out, const Evaluator& evaluate) {
-  long refused = 0;
+void for_each_case(std::istream& in, const std::function<void(const Case&, long)>& on_case,
+                   const std::function<void(const nlohmann::ordered_json&)>& on_refused) {
   long line_number = 0;
   std::string line;
   while (std::getline(in, line)) {
     ++line_number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     auto parsed = read_case(line, line_number);
-    nlohmann::ordered_json result;
     if (auto* c = std::get_if<Case>(&parsed)) {
-      try {
-        result = answer_json(c->id, evaluate(*c));
-      } catch (const CaseError& error) {
-        result = {{"id", c->id}, {"line", line_number}, {"error", error.what()}};
-      }
+      on_case(*c, line_number);
     } else {
-      result = std::get<nlohmann::ordered_json>(parsed);
+      on_refused(std::get<nlohmann::ordered_json>(parsed));
     }
-    if (result.contains("error")) ++refused;
-    out << dump_line(result) << '\n';
   }
+}
+
+long eval_stream(std::istream& in, std::ostream& out, const Evaluator& evaluate) {
+  long refused = 0;
+  const auto refuse = [&](const nlohmann::ordered_json& error) {
+    ++refused;
+    out << dump_line(error) << '\n';
+  };
+  for_each_case(
+      in,
+      [&](const Case& c, long line_number) {
+        try {
+          out << dump_line(answer_json(c.id, evaluate(c))) << '\n';
+        } catch (const CaseError& error) {
+          refuse({{"id", c.id}, {"line", line_number}, {"error", error.what()}});
+        }
+      },
+      refuse);
   return refused;
 }
 

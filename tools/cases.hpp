@@ -51,6 +51,11 @@ std::string dump_line(const nlohmann::ordered_json& value);
 /// Parses one input line into a case, or gives the error line to print in its place.
 std::variant<Case, nlohmann::ordered_json> read_case(const std::string& line, long line_number);
 
+/// Reads `in` line by line, skipping blank lines: each case goes to `on_case` with its line
+/// number, and each line that cannot be parsed goes to `on_refused` as its error line.
+void for_each_case(std::istream& in, const std::function<void(const Case&, long)>& on_case,
+                   const std::function<void(const nlohmann::ordered_json&)>& on_refused);
+
 /// Evaluates every non-blank line of `in`, writing one result line per case, in order. A line
 /// that cannot be evaluated gives {"id":..,"line":n,"error":"..."} and the run goes on.
 /// Returns the number of refused lines.

@@ -79,29 +79,24 @@ nlohmann::ordered_json comparison_json(const Case& c, const std::optional<Hit>& 
 Summary check_stream(std::istream& in, std::ostream& out, std::ostream& table,
                      const Evaluator& variant) {
   Summary summary;
-  long line_number = 0;
-  std::string line;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    auto parsed = read_case(line, line_number);
-    if (auto* error = std::get_if<nlohmann::ordered_json>(&parsed)) {
-      ++summary.refused;
-      out << dump_line(*error) << '\n';
-      continue;
-    }
-    const Case& c = std::get<Case>(parsed);
-    try {
-      const std::optional<Hit> answer = variant(c);
-      const reference::Answer exact = exact_answer(c);
-      const Comparison comparison = compare(answer, exact);
-      summary.add(comparison);
-      out << dump_line(comparison_json(c, answer, exact, comparison)) << '\n';
-    } catch (const CaseError& error) {
-      ++summary.refused;
-      out << dump_line({{"id", c.id}, {"line", line_number}, {"error", error.what()}}) << '\n';
-    }
-  }
+  const auto refuse = [&](const nlohmann::ordered_json& error) {
+    ++summary.refused;
+    out << dump_line(error) << '\n';
+  };
+  for_each_case(
+      in,
+      [&](const Case& c, long line_number) {
+        try {
+          const std::optional<Hit> answer = variant(c);
+          const reference::Answer exact = exact_answer(c);
+          const Comparison comparison = compare(answer, exact);
+          summary.add(comparison);
+          out << dump_line(comparison_json(c, answer, exact, comparison)) << '\n';
+        } catch (const CaseError& error) {
+          refuse({{"id", c.id}, {"line", line_number}, {"error", error.what()}});
+        }
+      },
+      refuse);
   print_summary(table, summary);
   return summary;
 }
