@@ -5,7 +5,7 @@
 
 #include "rayform/baselines.hpp"
 #include "rayform/rayform.hpp"
-#include "rayform_testing/random_cases.hpp"
+#include "suites.hpp"
 
 namespace {
 
@@ -19,7 +19,9 @@ struct SphereCase {
 const std::vector<SphereCase>& cases() {
   static const std::vector<SphereCase> all = [] {
     std::vector<SphereCase> result;
-    for (const auto& c : testing::benign_cases(4096, 42)) result.push_back({{Sphere{}, c.transform}, c.ray});
+    for (const auto& c : cases::suite_cases("benign", 4096, 42)) {
+      result.push_back({{Sphere{}, c.transform}, c.ray});
+    }
     return result;
   }();
   return all;

@@ -31,23 +31,51 @@ double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-/// Bound on the angle between the kernel's normal and the normalised gradient computed
-/// independently at the kernel's own world point. The object point p' and the world point
-/// x = o + t·v are consistent to |M|(δo + |t|δv) + gamma(4)(|o| + |t||v|) (world units);
-/// through M⁻¹ that is at most κ(A) times as much relative to |p'| ≈ 1 once divided by |A|.
-/// The gradient direction A⁻ᵀ·y moves by at most κ(A) times the relative change of y, and the
-/// LU solve and normalisations add gamma(16)·κ(A). Doubled for second-order terms.
-double normal_angle_bound(const Transform& m, const Ray& ray, double t) {
+/// A transform from `transforms`, a ray aimed at the sphere it places, and the kernel's hit.
+struct AimedHit {
+  BuiltTransform built;
+  Ray ray;
+  Hit hit;
+};
+
+AimedHit aimed_hit(const rc::Gen<BuiltTransform>& transforms) {
+  const auto built = *transforms;
+  const Ray ray = *aimed_ray(built.transform);
+  const auto hit = intersect(Instance{Sphere{}, built.transform}, ray);
+  RC_ASSERT(hit.has_value());  // aimed rays pass through the object's inside: they must hit
+  return {built, ray, *hit};
+}
+
+/// Bound on |fl(A·p' + c) − fl(o + t·v)|₂ for a kernel hit: how far apart the object point
+/// taken to the world and the world point can be, though both come from the same t.
+/// p' = fl(o' + t·v') with o', v' within δo, δv of the exact object ray (object_ray_errors) and
+/// one FMA rounding, u·|p'|; and A·X = I exactly for the exact inverse X, so
+/// A·p' + c = o + t·v + A·(δo + t·δv + ε_p). Mapping back rounds by gamma(3)·(|A||p'| + |c|),
+/// the world point by u·|x|. Norm conversions ‖A‖₂ ≤ √3‖A‖∞. Doubled for second-order terms.
+double world_gap(const Transform& m, const Ray& ray, const Hit& hit) {
   const auto [d_o, d_v] = testing::object_ray_errors(m, ray.origin, ray.direction);
-  const double kappa = testing::condition_number(m);
-  const Eigen::Matrix3d a = m.world_from_object().topLeftCorner<3, 3>();
-  const Eigen::Matrix3d x = m.object_from_world().topLeftCorner<3, 3>();
-  const double norm_x = x.cwiseAbs().rowwise().sum().maxCoeff() * 1.7320508075688772;
-  const double world_gap = a.cwiseAbs().rowwise().sum().maxCoeff() * 1.7320508075688772 * (d_o + std::abs(t) * d_v) +
-                           gamma(4) * (ray.origin.norm() + std::abs(t) * ray.direction.norm() +
-                                       m.world_from_object().topRightCorner<3, 1>().norm());
-  const double relative = norm_x * world_gap + d_o + std::abs(t) * d_v + gamma(4);
-  return 2 * kappa * (relative + gamma(16));
+  const Eigen::Matrix4d& f = m.world_from_object();
+  const double norm_a = testing::k_root3 * testing::infinity_norm(f.topLeftCorner<3, 3>());
+  const double p = hit.object_point.norm(), t = std::abs(hit.t);
+  const double u = unit_roundoff<double>;
+  return 2 * (norm_a * (d_o + t * d_v + u * p) + gamma(3) * (norm_a * p + f.topRightCorner<3, 1>().norm()) +
+              u * hit.point.norm());
+}
+
+/// Bound on the angle between the kernel's normal, ∝ fl(X_kᵀ·p') with the kernel's inverse
+/// X_k, and the exact gradient direction A⁻ᵀ·y at the kernel's world point, y = A⁻¹(x − c).
+/// The direction of B·w moves by at most κ₂(B) times a relative change of w or of B, and
+/// κ₂ ≤ 3·κ∞ for 3x3 matrices. Relative changes: |y − p'|/|p'| ≤ ‖A⁻¹‖₂·world_gap/|p'|; X_k
+/// against A⁻¹ (inverse_relative_error); the product and normalisation, gamma(3); the two LU
+/// solves of implicit_gradient, backward stable with a small growth factor, gamma(16) each.
+/// Doubled for second-order terms.
+double normal_angle_bound(const Transform& m, const AimedHit& h) {
+  const double kappa = 3 * testing::condition_number(m);
+  const double norm_inverse =
+      testing::k_root3 * testing::infinity_norm(m.object_from_world().topLeftCorner<3, 3>()) *
+      (1 + testing::inverse_relative_error(m));
+  const double moved = norm_inverse * world_gap(m, h.ray, h.hit) / h.hit.object_point.norm();
+  return 2 * kappa * (moved + testing::inverse_relative_error(m) + gamma(3) + 2 * gamma(16));
 }
 
 /// The normal of the world implicit F(x) = |M⁻¹(x − c)|² − 1 at x, with M⁻¹ applied by
@@ -79,45 +107,30 @@ TEST_CASE("Properties, M·M⁻¹ and M⁻¹·M are the identity within the chain
 
 TEST_CASE("Properties, t is the same in world and object space", "[properties]") {
   rc::prop("o + t·v equals M·(o' + t·v')", [] {
-    const auto b = *seed_order_transform();
-    const Ray ray = *aimed_ray(b.transform);
-    const auto hit = intersect(Instance{Sphere{}, b.transform}, ray);
-    RC_ASSERT(hit.has_value());
-    const Eigen::Matrix4d& f = b.transform.world_from_object();
-    const Eigen::Vector3d mapped = f.topLeftCorner<3, 3>() * hit->object_point + f.topRightCorner<3, 1>();
-    // Both are images of the same t: they differ by M applied to the object ray's error
-    // (|A|·(δo + |t|δv)), the rounding of M·p' (gamma(4)·(|A||p'| + |c|)) and of o + t·v
-    // (gamma(2)·(|o| + |t||v|)); doubled for second-order terms.
-    const auto [d_o, d_v] = testing::object_ray_errors(b.transform, ray.origin, ray.direction);
-    const double norm_a = f.topLeftCorner<3, 3>().cwiseAbs().rowwise().sum().maxCoeff() * 1.7320508075688772;
-    const double t = std::abs(hit->t);
-    const double bound = 2 * (norm_a * (d_o + t * d_v + gamma(2) * (hit->object_point.norm() + 1)) +
-                              gamma(4) * (norm_a * hit->object_point.norm() + f.topRightCorner<3, 1>().norm()) +
-                              gamma(2) * (ray.origin.norm() + t * ray.direction.norm()));
-    RC_ASSERT((mapped - hit->point).norm() <= bound);
+    const AimedHit h = aimed_hit(seed_order_transform());
+    const Eigen::Matrix4d& f = h.built.transform.world_from_object();
+    const Eigen::Vector3d mapped = f.topLeftCorner<3, 3>() * h.hit.object_point + f.topRightCorner<3, 1>();
+    RC_ASSERT((mapped - h.hit.point).norm() <= world_gap(h.built.transform, h.ray, h.hit));
   });
 }
 
 TEST_CASE("Properties, world normals are unit and perpendicular to the world surface", "[properties]") {
   rc::prop("unit length", [] {
-    const auto b = *arbitrary_order_transform();
-    const Ray ray = *aimed_ray(b.transform);
-    const auto hit = intersect(Instance{Sphere{}, b.transform}, ray);
-    RC_ASSERT(hit.has_value());
-    // n/|n|: |n| has relative error ≤ gamma(3) (squares, sums, sqrt), the division one more u.
-    RC_ASSERT(std::abs(hit->normal.norm() - 1) <= gamma(4));
+    const AimedHit h = aimed_hit(arbitrary_order_transform());
+    // n/|n|: |n| has relative error ≤ gamma(3) (squares, sums, sqrt), the division one more u;
+    // measuring |n̂| here adds gamma(3) more.
+    RC_ASSERT(std::abs(h.hit.normal.norm() - 1) <= gamma(7));
   });
   rc::prop("perpendicular to M·(object tangents)", [] {
-    const auto b = *seed_order_transform();
-    const Ray ray = *aimed_ray(b.transform);
-    const auto hit = intersect(Instance{Sphere{}, b.transform}, ray);
-    RC_ASSERT(hit.has_value());
-    const Eigen::Vector3d p = hit->object_point.normalized();
+    const AimedHit h = aimed_hit(seed_order_transform());
+    const Eigen::Vector3d p = h.hit.object_point.normalized();
     const Eigen::Vector3d t1 = p.unitOrthogonal(), t2 = p.cross(t1);
-    const Eigen::Matrix3d a = b.transform.world_from_object().topLeftCorner<3, 3>();
-    const double bound = normal_angle_bound(b.transform, ray, hit->t);
+    const Eigen::Matrix3d a = h.built.transform.world_from_object().topLeftCorner<3, 3>();
+    // |cos| of the angle between n and a world tangent is at most the angle between n and the
+    // exact normal (normal_angle_bound) plus the rounding of the tangent's direction, gamma(8).
+    const double bound = normal_angle_bound(h.built.transform, h) + gamma(8);
     for (const Eigen::Vector3d& tangent : {Eigen::Vector3d(a * t1), Eigen::Vector3d(a * t2)}) {
-      RC_ASSERT(std::abs(hit->normal.dot(tangent.normalized())) <= bound);
+      RC_ASSERT(std::abs(h.hit.normal.dot(tangent.normalized())) <= bound);
     }
   });
 }
@@ -125,12 +138,9 @@ TEST_CASE("Properties, world normals are unit and perpendicular to the world sur
 TEST_CASE("Properties, non-uniform scale: the normal is the implicit gradient, and seed is not",
           "[properties]") {
   rc::prop("kernel normal equals the normalised world gradient", [] {
-    const auto b = *seed_order_transform();
-    const Ray ray = *aimed_ray(b.transform);
-    const auto hit = intersect(Instance{Sphere{}, b.transform}, ray);
-    RC_ASSERT(hit.has_value());
-    RC_ASSERT(angle(hit->normal, implicit_gradient(b.transform, hit->point)) <=
-              normal_angle_bound(b.transform, ray, hit->t));
+    const AimedHit h = aimed_hit(seed_order_transform());
+    RC_ASSERT(angle(h.hit.normal, implicit_gradient(h.built.transform, h.hit.point)) <=
+              normal_angle_bound(h.built.transform, h));
   });
   // The same property run against the seed baseline (normal through M) must be refuted by
   // RapidCheck whenever the scale is non-uniform: the property has teeth. Moderate scales and
@@ -140,28 +150,26 @@ TEST_CASE("Properties, non-uniform scale: the normal is the implicit gradient, a
     return s.maxCoeff() > 2 * s.minCoeff();
   });
   const bool seed_passes = rc::check("seed baseline normal equals the gradient", [&] {
-    const auto b = *non_uniform;
-    const Ray ray = *aimed_ray(b.transform);
-    const auto hit = baseline::intersect_seed(Instance{Sphere{}, b.transform}, ray);
-    RC_ASSERT(hit.has_value());
-    RC_ASSERT(angle(hit->normal, implicit_gradient(b.transform, hit->point)) <=
-              normal_angle_bound(b.transform, ray, hit->t));
+    AimedHit h = aimed_hit(non_uniform);
+    h.hit = *baseline::intersect_seed(Instance{Sphere{}, h.built.transform}, h.ray);
+    RC_ASSERT(angle(h.hit.normal, implicit_gradient(h.built.transform, h.hit.point)) <=
+              normal_angle_bound(h.built.transform, h));
   });
   CHECK_FALSE(seed_passes);
 }
 
 TEST_CASE("Properties, scaling the direction by 2^k divides t by 2^k exactly", "[properties]") {
   rc::prop("t(2^k·v) = t(v)/2^k", [] {
-    const auto b = *seed_order_transform();
-    const Ray ray = *aimed_ray(b.transform);
+    const AimedHit h = aimed_hit(seed_order_transform());
     const int k = *rc::gen::inRange(-20, 21);
-    const auto base = intersect(Instance{Sphere{}, b.transform}, ray);
-    const auto scaled = intersect(Instance{Sphere{}, b.transform}, Ray{ray.origin, std::ldexp(1.0, k) * ray.direction});
-    RC_ASSERT(base.has_value());
+    const Ray scaled_ray{h.ray.origin, std::ldexp(1.0, k) * h.ray.direction};
+    const auto scaled = intersect(Instance{Sphere{}, h.built.transform}, scaled_ray);
     RC_ASSERT(scaled.has_value());
-    // Every intermediate scales by a power of two: exact barring underflow, which the ranges
-    // of the generators (|v| ≥ 10^-3·10^-3, k ≥ −20) keep far away.
-    RC_ASSERT(scaled->t == std::ldexp(base->t, -k));
+    // Every intermediate (v', a, b, the cross product, q, the roots) scales by a power of two,
+    // which is exact unless something under- or overflows. The generators keep |v| within
+    // [10^-6, 10^14] and scales within 10^±3, so a = |v'|² stays within about [10^-54, 10^40],
+    // far from both ends of double, for |k| ≤ 20.
+    RC_ASSERT(scaled->t == std::ldexp(h.hit.t, -k));
   });
 }
 
@@ -173,9 +181,11 @@ TEST_CASE("Properties, composition and inversion", "[properties]") {
     const Transform ab = a.transform * b.transform;
     const Eigen::Vector4d direct = ab.world_from_object() * p;
     const Eigen::Vector4d staged = a.transform.world_from_object() * (b.transform.world_from_object() * p);
-    // Two 4-term products either way, plus the product forming A·B: gamma(12) of the magnitudes.
-    const Eigen::Vector4d bound = gamma(12) * (a.transform.world_from_object().cwiseAbs() *
-                                               (b.transform.world_from_object().cwiseAbs() * p.cwiseAbs()));
+    // Either way two 4-term products stand between the exact A·B·p and the result: each side
+    // is within gamma(8)·|A||B||p| of it (Higham §3.5; gamma(4) + gamma(4)(1 + gamma(4)) ≤
+    // gamma(8)), so the two are within 2·gamma(8) of each other.
+    const Eigen::Vector4d bound = 2 * gamma(8) * (a.transform.world_from_object().cwiseAbs() *
+                                                  (b.transform.world_from_object().cwiseAbs() * p.cwiseAbs()));
     RC_ASSERT(((direct - staged).cwiseAbs().array() <= bound.array()).all());
   });
   rc::prop("(A·B)⁻¹ = B⁻¹·A⁻¹ and inverse() twice is the identity", [] {
@@ -193,6 +203,8 @@ TEST_CASE("Properties, occluded agrees with intersect", "[properties]") {
   rc::prop("aimed rays and arbitrary rays", [] {
     const auto b = *arbitrary_order_transform();
     const Ray aimed = *aimed_ray(b.transform);
+    // Any direction (z nudged off zero so it is never the zero vector), any t_min, with and
+    // without a t_max: misses, hits from outside and inside, roots cut off by the interval.
     const Ray any{aimed.origin, Eigen::Vector3d(*uniform(-1, 1), *uniform(-1, 1), *uniform(-1, 1) + 1e-3),
                   *uniform(0, 10), *rc::gen::element(INFINITY, 50.0)};
     for (const Ray& ray : {aimed, any}) {

@@ -12,10 +12,9 @@ TEST_CASE("Properties, the fast kernel agrees with the exact reference", "[prope
   rc::prop("hit/miss where separated from tangency, t within the first-order bound", [] {
     const auto b = *seed_order_transform();
     const Ray ray = *aimed_ray(b.transform);
-    const testing::TransformedCase c{b.transform, ray};
     const auto exact = reference::intersect(Sphere{}, b.transform, ray);
     const auto fast = intersect(Instance{Sphere{}, b.transform}, ray);
-    const auto bounds = testing::fast_bounds(c, exact);
+    const auto bounds = testing::fast_bounds(b.transform, ray, exact);
     RC_PRE(std::abs(exact.tangency_margin) > bounds.tangency);
     RC_ASSERT(fast.has_value() == exact.hit.has_value());
     if (!exact.hit) return;

@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  cmake ninja-build g++ pkg-config
+  cmake ninja-build g++
   libeigen3-dev                                   # the kernel's only dependency
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev # the exact reference
   nlohmann-json3-dev libcli11-dev libfmt-dev      # the rayform tool

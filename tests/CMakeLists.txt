@@ -26,5 +26,5 @@ endif()
 
 if(TARGET rayform_reference)
   rayform_add_test(test_reference test_reference.cpp)
-  target_link_libraries(test_reference PRIVATE rayform::reference rayform_testing)
+  target_link_libraries(test_reference PRIVATE rayform_cases rayform_testing)
 endif()

@@ -5,7 +5,7 @@
 
 #include "rayform/reference/reference.hpp"
 #include "rayform_testing/fast_bounds.hpp"
-#include "rayform_testing/random_cases.hpp"
+#include "suites.hpp"
 
 using namespace rayform;
 using Decimal = boost::multiprecision::cpp_dec_float_100;
@@ -97,14 +97,14 @@ TEST_CASE("Reference, the worked example's t to 1e-30 against its closed form", 
 TEST_CASE("Reference, the fast kernel agrees on 10^4 seeded benign cases within derived bounds",
           "[reference][kernel]") {
   const std::uint64_t seed = 20261212;
-  const auto cases = testing::benign_cases(10000, seed);
+  const auto cases = cases::suite_cases("benign", 10000, seed);
   long separated = 0, hits = 0;
   double worst_t_ratio = 0;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const auto& c = cases[i];
     const auto a = exact(c.transform, c.ray);
     const auto fast = intersect(Instance{Sphere{}, c.transform}, c.ray);
-    const testing::FastBounds bounds = testing::fast_bounds(c, a);
+    const testing::FastBounds bounds = testing::fast_bounds(c.transform, c.ray, a);
     CAPTURE(seed, i, c.transform.world_from_object(), c.ray.origin.transpose(),
             c.ray.direction.transpose(), a.tangency_margin, bounds.tangency);
     if (std::abs(a.tangency_margin) <= bounds.tangency) continue;

@@ -60,8 +60,12 @@ TEST_CASE("Sphere, worked example: the seed baseline's normal is 18.43° off", "
   REQUIRE(seed);
   CHECK(seed->t == right->t);
   // The seed normal is ∝ M·p' ∝ (2, 1, 0); the right one ∝ (7, 1, 0): atan(1/2) − atan(1/7).
+  // Each computed normal is within about 4u of its true direction (the object point to a few
+  // ulps, a 3-term product and a normalisation, amplified at most by κ(A) = 3/2 here), and
+  // atan2 with its inputs adds a few u more: 64u is a generous sum of these.
   const double expected = std::atan(0.5) - std::atan(1.0 / 7.0);
-  CHECK(std::abs(angle_between(seed->normal, right->normal) - expected) <= 1e-12);
+  CHECK(std::abs(angle_between(seed->normal, right->normal) - expected) <= 64 * unit_roundoff<double>);
+  // The architecture quotes 18.43°: the true angle rounds to that at two decimals.
   CHECK(std::abs(expected * 180 / 3.14159265358979323846 - 18.43) < 0.005);
 }
 
@@ -78,6 +82,8 @@ TEST_CASE("Sphere, a tangent ray touches at one point and a slightly offset one 
   REQUIRE(touch);
   CHECK(touch->t == 5);
   CHECK(touch->normal == Eigen::Vector3d(1, 0, 0));
+  // 10⁻⁷ outside: the exact discriminant is 1 − (1 + 10⁻⁷)² ≈ −2·10⁻⁷, and the kernel's is
+  // computed to within a few u of 1 (all terms are O(1)), so its sign cannot flip.
   CHECK_FALSE(intersect(unit_sphere(), Ray{{1 + 1e-7, 0, -5}, {0, 0, 1}}));
   CHECK(occluded(unit_sphere(), Ray{{1, 0, -5}, {0, 0, 1}}));
 }
@@ -107,11 +113,12 @@ TEST_CASE("Sphere, scaling the direction by k divides t by k", "[sphere]") {
     CHECK(scaled->t == base->t / k);
     CHECK(scaled->normal == base->normal);
   }
-  // k = 3 on a direction whose multiples are exact: t = 4/k at roots of |(0,0,−5) + t·(0,0,k)| = 1.
-  // a = k², b = 5k, c = 24 are exact, b/a is one rounding and l, q, c/q four more: gamma(6).
+  // k = 3 on the axis: roots of |(0,0,−5) + t·(0,0,3)| = 1 are t = 4/3 and 2. Every step is
+  // exact (a = 9, b = 15, c = 24, o × v = 0, discriminant 9, q = 18) but the last division
+  // c/q = 24/18: t is 4/3 correctly rounded.
   const auto three = intersect(unit_sphere(), Ray{{0, 0, -5}, {0, 0, 3}});
   REQUIRE(three);
-  CHECK(std::abs(three->t - 4.0 / 3.0) <= gamma(6) * (4.0 / 3.0));
+  CHECK(three->t == 4.0 / 3.0);
 }
 
 TEST_CASE("Sphere, a zero or non-finite direction is refused by ray_error", "[sphere]") {

@@ -97,11 +97,13 @@ TEST_CASE("Transform, rotations in degrees are exact at quarter turns", "[transf
     CAPTURE(k);
     REQUIRE(m == rotation_matrix(2, c, s));
   }
-  // Away from quarter turns the degree builder agrees with the radian one to within the
-  // rounding of the argument: both within one ulp of the true sine.
+  // Away from quarter turns: 30·fl(π/180) carries two roundings, a relative argument error of
+  // at most 2u, which moves sin(π/6) by at most (π/6)·cos(π/6)·2u ≈ 0.91u and cos(π/6) by at
+  // most (π/6)·sin(π/6)·2u ≈ 0.53u; glibc's sin and cos add at most one ulp (2u relative):
+  // |s − 1/2| ≤ 0.91u + u < 2u and |c − √3/2| ≤ 0.53u + 1.74u < 3u (√3/2 in double adds u/2).
   const Matrix a = Transform::rotate_x_degrees(30).world_from_object();
-  REQUIRE(std::abs(a(2, 1) - 0.5) <= 2 * k_u * 0.5);
-  REQUIRE(std::abs(a(1, 1) - std::sqrt(3.0) / 2) <= 4 * k_u);
+  REQUIRE(std::abs(a(2, 1) - 0.5) <= 2 * k_u);
+  REQUIRE(std::abs(a(1, 1) - std::sqrt(3.0) / 2) <= 3.5 * k_u);
 }
 
 TEST_CASE("Transform, the seed order composes as Tr·Rz·Ry·Rx·Sc with inverse Sc⁻¹·Rx⁻¹·Ry⁻¹·Rz⁻¹·Tr⁻¹",

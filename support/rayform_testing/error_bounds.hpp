@@ -8,21 +8,42 @@
 
 namespace rayform::testing {
 
+/// √3: ‖x‖₂ ≤ √3·‖x‖∞ for 3-vectors, and ‖A‖₂ ≤ √3·‖A‖∞ for 3x3 matrices.
+inline constexpr double k_root3 = 1.7320508075688772;
+
+/// ‖A‖∞, the largest absolute row sum.
+template <class Matrix>
+double infinity_norm(const Matrix& a) {
+  return a.cwiseAbs().rowwise().sum().maxCoeff();
+}
+
+/// Elementwise bound on |R|, R = M·M⁻¹ − I exactly (M and the kernel's M⁻¹ as doubles): the
+/// computed residual plus its own rounding, gamma(5)·|M||M⁻¹| (a 4-term product and the
+/// subtraction of I; Higham §3.5).
+inline Eigen::Matrix4d residual_bound(const Transform& m) {
+  const Eigen::Matrix4d& f = m.world_from_object();
+  const Eigen::Matrix4d& g = m.object_from_world();
+  return (f * g - Eigen::Matrix4d::Identity()).cwiseAbs() + gamma(5) * (f.cwiseAbs() * g.cwiseAbs());
+}
+
+/// Bound on ‖A⁻¹_kernel − A⁻¹_exact‖∞ / ‖A⁻¹_kernel‖∞ for the linear part: with M⁻¹ = X(I + R),
+/// X − M⁻¹ = −M⁻¹·R(I + R)⁻¹, so the relative error is at most ‖R_A‖/(1 − ‖R_A‖).
+inline double inverse_relative_error(const Transform& m) {
+  const double rho = infinity_norm(residual_bound(m).topLeftCorner<3, 3>());
+  return rho / (1 - rho);
+}
+
 /// ∞-norm bound on |fl(M⁻¹·x) − X·x|, X the exact inverse of the double M, x homogeneous.
 /// With R = M·M⁻¹ − I, M⁻¹ = X(I + R), so X·x − M⁻¹·x = −M⁻¹(I + R)⁻¹·R·x; R's bottom row is
 /// zero, so only the linear block A⁻¹ of M⁻¹ and the linear block R_A of R take part:
-/// ‖·‖ ≤ ‖A⁻¹‖·‖R·x‖/(1 − ‖R_A‖). R computed in double carries gamma(5)·|M||M⁻¹| (a 4-term
-/// product and the subtraction of I); the product M⁻¹·x itself rounds by gamma(4)·|M⁻¹||x|
-/// (Higham §3.5).
+/// ‖·‖ ≤ ‖A⁻¹‖·‖R·x‖/(1 − ‖R_A‖) with |R| from residual_bound; the product M⁻¹·x itself
+/// rounds by gamma(4)·|M⁻¹||x| (Higham §3.5).
 inline double object_space_error(const Transform& m, const Eigen::Vector4d& x) {
-  const Eigen::Matrix4d& f = m.world_from_object();
   const Eigen::Matrix4d& g = m.object_from_world();
-  const Eigen::Matrix4d r_bound = (f * g - Eigen::Matrix4d::Identity()).cwiseAbs() +
-                                  gamma(5) * (f.cwiseAbs() * g.cwiseAbs());
-  const auto norm = [](const Eigen::Matrix3d& a) { return a.cwiseAbs().rowwise().sum().maxCoeff(); };
-  const double rho = norm(r_bound.topLeftCorner<3, 3>());
+  const Eigen::Matrix4d r_bound = residual_bound(m);
+  const double rho = infinity_norm(r_bound.topLeftCorner<3, 3>());
   const double r_x = (r_bound * x.cwiseAbs()).head<3>().maxCoeff();
-  return norm(g.topLeftCorner<3, 3>()) * r_x / (1 - rho) +
+  return infinity_norm(g.topLeftCorner<3, 3>()) * r_x / (1 - rho) +
          gamma(4) * (g.cwiseAbs() * x.cwiseAbs()).maxCoeff();
 }
 
@@ -30,15 +51,14 @@ inline double object_space_error(const Transform& m, const Eigen::Vector4d& x) {
 /// and direction.
 inline std::pair<double, double> object_ray_errors(const Transform& m, const Eigen::Vector3d& origin,
                                                    const Eigen::Vector3d& direction) {
-  const double root3 = 1.7320508075688772;
-  return {root3 * object_space_error(m, Eigen::Vector4d(origin.x(), origin.y(), origin.z(), 1)),
-          root3 * object_space_error(m, Eigen::Vector4d(direction.x(), direction.y(), direction.z(), 0))};
+  return {k_root3 * object_space_error(m, Eigen::Vector4d(origin.x(), origin.y(), origin.z(), 1)),
+          k_root3 * object_space_error(m, Eigen::Vector4d(direction.x(), direction.y(), direction.z(), 0))};
 }
 
 /// κ∞ of the linear part of M, from M and the kernel's M⁻¹.
 inline double condition_number(const Transform& m) {
-  const auto norm = [](const Eigen::Matrix3d& a) { return a.cwiseAbs().rowwise().sum().maxCoeff(); };
-  return norm(m.world_from_object().topLeftCorner<3, 3>()) * norm(m.object_from_world().topLeftCorner<3, 3>());
+  return infinity_norm(m.world_from_object().topLeftCorner<3, 3>()) *
+         infinity_norm(m.object_from_world().topLeftCorner<3, 3>());
 }
 
 }  // namespace rayform::testing

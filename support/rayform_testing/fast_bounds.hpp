@@ -5,7 +5,6 @@
 
 #include "rayform/reference/reference.hpp"
 #include "rayform_testing/error_bounds.hpp"
-#include "rayform_testing/random_cases.hpp"
 
 namespace rayform::testing {
 
@@ -20,9 +19,9 @@ struct FastBounds {
 /// ∞- to 2-norms). The kernel's own roundings: a, b, c within gamma(3) of their magnitudes
 /// a, |o||v|, |o|² + 1; the cross-product discriminant within gamma(8)·a·(1 + |o|²); q and the
 /// final division within gamma(3)·|t|.
-inline FastBounds fast_bounds(const TransformedCase& c, const reference::Answer& a) {
+inline FastBounds fast_bounds(const Transform& m, const Ray& ray, const reference::Answer& a) {
   const double o = a.object_origin_norm, v = a.object_direction_norm, root_d = a.sqrt_discriminant;
-  const auto [d_o, d_v] = object_ray_errors(c.transform, c.ray.origin, c.ray.direction);
+  const auto [d_o, d_v] = object_ray_errors(m, ray.origin, ray.direction);
   FastBounds bounds;
   // ∂D from δo, δv relative to a·(1 + |o|²): ≤ 4·δv/|v| + δo (2|o|/(1 + |o|²) ≤ 1).
   bounds.tangency = 2 * (4 * d_v / v + d_o + gamma(8));

@@ -11,9 +11,10 @@ namespace rayform {
 
 /// The perpendicular-distance discriminant of |o + t·v|² = 1: b² − a·c = a − |o × v|², where
 /// a = v·v, b = −o·v, c = o·o − 1 and |o × v|²/a is the squared distance of the centre from the
-/// line (Lagrange's identity; Hearn & Baker's form, Ray Tracing Gems ch. 7). Its rounding error
-/// is about u·(|o||v| + a) where b² − 4ac's is u·b² ≈ u·|o|²|v|²: for an origin k radii away the
-/// textbook form loses k times more. It needs no division, so a miss is known early.
+/// line (Lagrange's identity; Hearn & Baker's form, Ray Tracing Gems ch. 7). Near tangency
+/// (|o × v| ≈ |v|) its rounding error is about 2u·|o|·a, where b² − a·c's is about u·|o|²·a: for
+/// an origin k radii away the textbook form loses k times more. It needs no division, so a
+/// miss is known early.
 template <class T>
 RAYFORM_INLINE T unit_sphere_discriminant(const Vector3<T>& o, const Vector3<T>& v) {
   const T x = o.y() * v.z() - o.z() * v.y();
