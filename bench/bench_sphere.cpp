@@ -19,7 +19,7 @@ struct SphereCase {
 const std::vector<SphereCase>& cases() {
   static const std::vector<SphereCase> all = [] {
     std::vector<SphereCase> result;
-    for (const auto& c : cases::suite_cases("benign", 4096, 42)) {
+    for (const auto& c : cases::suite_cases("benign", "sphere", 4096, 42)) {
       result.push_back({{Sphere{}, c.transform}, c.ray});
     }
     return result;

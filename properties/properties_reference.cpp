@@ -15,7 +15,7 @@ TEST_CASE("Properties, the fast kernel agrees with the exact reference", "[prope
     const auto exact = reference::intersect(Sphere{}, b.transform, ray);
     const auto fast = intersect(Instance{Sphere{}, b.transform}, ray);
     const auto bounds = testing::fast_bounds(b.transform, ray, exact);
-    RC_PRE(std::abs(exact.tangency_margin) > bounds.tangency);
+    RC_PRE(std::abs(*exact.tangency_margin) > bounds.tangency);
     RC_ASSERT(fast.has_value() == exact.hit.has_value());
     if (!exact.hit) return;
     const double t = exact.hit->rounded.t;

@@ -3,7 +3,7 @@
 find_package(CGAL 5.0 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 
-add_library(rayform_reference STATIC src/exact.cpp src/sphere.cpp)
+add_library(rayform_reference STATIC src/exact.cpp src/crossings.cpp src/sphere.cpp src/primitives.cpp)
 add_library(rayform::reference ALIAS rayform_reference)
 set_target_properties(rayform_reference PROPERTIES EXPORT_NAME reference)
 target_include_directories(rayform_reference PUBLIC

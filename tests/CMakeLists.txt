@@ -13,6 +13,12 @@ endfunction()
 
 rayform_add_test(test_transform test_transform.cpp)
 rayform_add_test(test_sphere test_sphere.cpp)
+rayform_add_test(test_plane test_plane.cpp)
+rayform_add_test(test_disk test_disk.cpp)
+rayform_add_test(test_box test_box.cpp)
+rayform_add_test(test_cylinder test_cylinder.cpp)
+rayform_add_test(test_cone test_cone.cpp)
+rayform_add_test(test_mesh test_mesh.cpp)
 
 if(TARGET rayform_cases)
   rayform_add_test(test_cases test_cases.cpp)

@@ -107,7 +107,7 @@ TEST_CASE("Eval, ids are echoed as given, even for refused lines", "[eval]") {
   const auto run = run_eval(
       R"({"id":17,"shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})"
       "\n"
-      R"({"id":{"run":3},"shape":"cone","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})"
+      R"({"id":{"run":3},"shape":"torus","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})"
       "\n"
       R"({"shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,1]}})");
   REQUIRE(run.results.size() == 3);
@@ -132,4 +132,37 @@ TEST_CASE("Eval, empty input gives no output and no refusal", "[eval]") {
   const auto run = run_eval("");
   CHECK(run.results.empty());
   CHECK(run.refused == 0);
+}
+
+TEST_CASE("Eval, every primitive is accepted, and bad meshes are refused with a reason", "[eval]") {
+  const std::string ray = R"("transform":[],"ray":{"origin":[0.25,0.25,5],"direction":[0,0,-1]})";
+  std::string input;
+  for (const std::string& shape : cases::shape_names()) {
+    const std::string mesh = shape == "mesh" ? R"("mesh":{"vertices":[[-1,-1,0],[1,-1,0],[0,1,0]],"faces":[[0,1,2]]},)" : "";
+    input += R"({"id":")" + shape + R"(","shape":")" + shape + R"(",)" + mesh + ray + "}\n";
+  }
+  const std::pair<const char*, const char*> bad[] = {
+      {R"("shape":"mesh",)", "missing \"mesh\""},
+      {R"("shape":"sphere","mesh":{"vertices":[],"faces":[]},)", "\"mesh\" is given but the shape is"},
+      {R"("shape":"mesh","mesh":{"vertices":[[0,0,0]],"faces":[[0,0,-1]]},)", "non-negative integer"},
+      {R"("shape":"mesh","mesh":{"vertices":[[0,0,0]],"faces":[[0,1.5,2]]},)", "non-negative integer"},
+      {R"("shape":"mesh","mesh":{"vertices":[[0,0,0],[1,0,0],[0,1,0]],"faces":[[0,1,7]]},)", "vertex index 7"},
+      {R"("shape":"mesh","mesh":{"vertices":[[0,0,0],[1,0,0],[2,0,0]],"faces":[[0,1,2]]},)", "zero area"},
+      {R"("shape":"mesh","mesh":{"vertices":[[0,0,"x"]],"faces":[]},)", "must be a number"},
+      {R"("shape":"mesh","mesh":{"vertices":[],"faces":[],"normals":[]},)", "unknown field \"normals\""},
+      {R"("shape":"mesh","mesh":{"vertices":[],"faces":[]},)", "no faces"},
+  };
+  for (const auto& [members, reason] : bad) input += std::string("{") + members + ray + "}\n";
+  const auto run = run_eval(input);
+  const std::size_t shapes = cases::shape_names().size();
+  REQUIRE(run.results.size() == shapes + std::size(bad));
+  CHECK(run.refused == static_cast<long>(std::size(bad)));
+  for (std::size_t i = 0; i < shapes; ++i) {
+    CAPTURE(run.results[i]);
+    CHECK(run.results[i]["hit"] == true);  // every primitive covers (0.25, 0.25) seen from above
+  }
+  for (std::size_t i = 0; i < std::size(bad); ++i) {
+    CAPTURE(run.results[shapes + i]);
+    CHECK_THAT(run.results[shapes + i]["error"].get<std::string>(), Catch::Contains(bad[i].second));
+  }
 }

@@ -83,15 +83,57 @@ Ray parse_ray(const json& value) {
   return ray;
 }
 
-AnyShape parse_shape(const json& value) {
+/// An index of a mesh face: a non-negative integer that fits 32 bits.
+std::uint32_t vertex_index(const json& value, const std::string& where) {
+  if (!value.is_number_unsigned()) fail(where + " must be a non-negative integer vertex index");
+  const std::uint64_t index = value.get<std::uint64_t>();
+  if (index > 0xffffffffu) fail(where + " is out of range");
+  return static_cast<std::uint32_t>(index);
+}
+
+Mesh parse_mesh(const json& value) {
+  if (!value.is_object()) fail("mesh must be an object with \"vertices\" and \"faces\"");
+  for (const auto& item : value.items()) {
+    if (item.key() != "vertices" && item.key() != "faces") {
+      fail("mesh has an unknown field \"" + item.key() + "\" (expected vertices, faces)");
+    }
+  }
+  const json& vertices = member(value, "vertices", "mesh");
+  const json& faces = member(value, "faces", "mesh");
+  if (!vertices.is_array()) fail("mesh.vertices must be an array of [x,y,z]");
+  if (!faces.is_array()) fail("mesh.faces must be an array of [i,j,k]");
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(vertices.size());
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    points.push_back(vector3(vertices[i], "mesh.vertices[" + std::to_string(i) + "]"));
+  }
+  std::vector<Mesh::Face> triangles;
+  triangles.reserve(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const std::string where = "mesh.faces[" + std::to_string(f) + "]";
+    if (!faces[f].is_array() || faces[f].size() != 3) fail(where + " must be an array of 3 vertex indices");
+    triangles.push_back({vertex_index(faces[f][0], where + "[0]"), vertex_index(faces[f][1], where + "[1]"),
+                         vertex_index(faces[f][2], where + "[2]")});
+  }
+  try {
+    return Mesh(std::move(points), std::move(triangles));
+  } catch (const InvalidMesh& error) {
+    fail(std::string("invalid mesh: ") + error.what());
+  }
+}
+
+AnyShape parse_shape(const json& value, const json& c) {
   if (!value.is_string()) fail("shape must be a string");
   const std::string& name = value.get_ref<const std::string&>();
+  if (name != "mesh" && c.contains("mesh")) fail("\"mesh\" is given but the shape is \"" + name + "\"");
   if (name == "sphere") return Sphere{};
-  if (name == "plane" || name == "disk" || name == "box" || name == "cylinder" || name == "cone" ||
-      name == "mesh") {
-    fail("shape \"" + name + "\" is not supported yet");
-  }
-  fail("unknown shape \"" + name + "\"");
+  if (name == "plane") return Plane{};
+  if (name == "disk") return Disk{};
+  if (name == "box") return Box{};
+  if (name == "cylinder") return Cylinder{};
+  if (name == "cone") return Cone{};
+  if (name == "mesh") return parse_mesh(member(c, "mesh", "case with shape \"mesh\""));
+  fail("unknown shape \"" + name + "\" (expected sphere, plane, disk, box, cylinder, cone, mesh)");
 }
 
 }  // namespace
@@ -117,10 +159,32 @@ Case parse_case(const json& value) {
   if (!value.is_object()) fail("a case must be a JSON object");
   Case result;
   result.id = value.contains("id") ? value["id"] : json();
-  result.shape = parse_shape(member(value, "shape", "case"));
+  result.shape = parse_shape(member(value, "shape", "case"), value);
   result.transform = parse_transform(member(value, "transform", "case"));
   result.ray = parse_ray(member(value, "ray", "case"));
   return result;
+}
+
+const std::vector<std::string>& shape_names() {
+  static const std::vector<std::string> names{Sphere::name, Plane::name,  Disk::name, Box::name,
+                                              Cylinder::name, Cone::name, Mesh::name};
+  return names;
+}
+
+std::string shape_name(const AnyShape& shape) {
+  return std::visit([](const auto& s) { return std::string(s.name); }, shape);
+}
+
+nlohmann::ordered_json shape_json(const AnyShape& shape) {
+  nlohmann::ordered_json out;
+  out["shape"] = shape_name(shape);
+  if (const auto* mesh = std::get_if<Mesh>(&shape)) {
+    auto& vertices = out["mesh"]["vertices"] = nlohmann::ordered_json::array();
+    for (const Eigen::Vector3d& v : mesh->vertices()) vertices.push_back({v.x(), v.y(), v.z()});
+    auto& faces = out["mesh"]["faces"] = nlohmann::ordered_json::array();
+    for (const Mesh::Face& f : mesh->faces()) faces.push_back({f[0], f[1], f[2]});
+  }
+  return out;
 }
 
 nlohmann::ordered_json answer_json(const json& id, const std::optional<Hit>& hit) {

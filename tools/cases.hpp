@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "rayform/rayform.hpp"
 
@@ -20,7 +21,17 @@ class CaseError : public std::runtime_error {
 };
 
 /// The primitives the case format knows; one alternative per canonical shape.
-using AnyShape = std::variant<Sphere>;
+using AnyShape = std::variant<Sphere, Plane, Disk, Box, Cylinder, Cone, Mesh>;
+
+/// The case-format names of the shapes, in AnyShape's order.
+const std::vector<std::string>& shape_names();
+
+/// The name of a shape ("sphere", ..., "mesh").
+std::string shape_name(const AnyShape& shape);
+
+/// The JSON members that describe a shape in a case: {"shape": name} and, for a mesh,
+/// "mesh": {"vertices": [...], "faces": [...]}.
+nlohmann::ordered_json shape_json(const AnyShape& shape);
 
 /// One parsed case: a primitive placed by a transform, and a world ray.
 struct Case {

@@ -24,16 +24,21 @@ Comparison compare(const std::optional<Hit>& variant, const reference::Answer& e
   }
   if (!variant) return result;
   const double t_exact = exact.hit->rounded.t;
-  const double t_other = exact.line_roots[static_cast<std::size_t>(1 - exact.hit->root)];
-  if (t_other != t_exact && std::abs(variant->t - t_other) < std::abs(variant->t - t_exact)) {
-    result.wrong_root = true;
-    return result;
+  const double error = std::abs(variant->t - t_exact);
+  for (const double t_other : exact.line_hits) {
+    if (t_other != t_exact && std::abs(variant->t - t_other) < error) {
+      result.wrong_root = true;
+      return result;
+    }
   }
   result.t_ulp = std::isfinite(variant->t) ? ulp_distance(variant->t, t_exact)
                                            : std::numeric_limits<std::uint64_t>::max();
+  // At an edge, rim or shared vertex every surface part through the point has a right normal.
   const Eigen::Vector3d& n = variant->normal;
-  const Eigen::Vector3d& m = exact.hit->rounded.normal;
-  result.normal_radians = std::atan2(n.cross(m).norm(), n.dot(m));
+  const auto angle = [&](const Eigen::Vector3d& m) { return std::atan2(n.cross(m).norm(), n.dot(m)); };
+  double best = angle(exact.hit->rounded.normal);
+  for (const Eigen::Vector3d& m : exact.hit->other_normals) best = std::min(best, angle(m));
+  result.normal_radians = best;
   return result;
 }
 
@@ -70,7 +75,7 @@ nlohmann::ordered_json comparison_json(const Case& c, const std::optional<Hit>& 
   line["wrong_root"] = comparison.wrong_root;
   if (comparison.t_ulp) line["t_ulp"] = *comparison.t_ulp;
   if (comparison.normal_radians) line["normal_rad"] = *comparison.normal_radians;
-  line["tangency_margin"] = exact.tangency_margin;
+  if (exact.tangency_margin) line["tangency_margin"] = *exact.tangency_margin;
   return line;
 }
 

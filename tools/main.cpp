@@ -43,7 +43,12 @@ int main(int argc, char** argv) {
   std::string suite = "benign";
   std::size_t count = 10000;
   std::uint64_t seed = 1;
+  std::string shape = "all";
   generate->add_option("suite", suite, "suite name")->check(CLI::IsMember(rayform::cases::suite_names()));
+  std::vector<std::string> shapes = rayform::cases::shape_names();
+  shapes.insert(shapes.begin(), "all");
+  generate->add_option("--shape", shape, "one primitive, or all of them in turn (default)")
+      ->check(CLI::IsMember(shapes));
   generate->add_option("--cases", count, "number of cases")->check(CLI::PositiveNumber);
   generate->add_option("--seed", seed, "random seed");
 
@@ -72,7 +77,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (app.got_subcommand("generate")) {
-    rayform::cases::write_suite(std::cout, suite, count, seed);
+    rayform::cases::write_suite(std::cout, suite, shape, count, seed);
     return 0;
   }
   std::ifstream file;

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -10,22 +11,47 @@
 
 namespace rayform::cases {
 
-/// Names of the suites `rayform generate` knows.
+/// Names of the suite families `rayform generate` knows.
 std::vector<std::string> suite_names();
 
-/// `count` cases of the named suite, deterministic in `seed`, as JSON case objects.
+/// The closed octahedron |x| + |y| + |z| = 1 as a mesh of 8 outward-wound triangles: the
+/// mesh of the built-in suites.
+Mesh octahedron();
+
+/// A ray in object space (not normalised).
+struct ObjectRay {
+  Eigen::Vector3d origin, direction;
+};
+
+/// The object-space ray of a benign case: `hit` gives a ray from 3 to 30 away aimed at a point
+/// at least 0.1 deep inside `shape` (on the disk of radius 0.9 for the plane and the disk),
+/// otherwise one whose line passes 1.9 to 3 from the centre (for the plane: pointing away).
+ObjectRay benign_object_ray(const std::string& shape, bool hit, std::mt19937_64& rng);
+
+/// A random point at least 0.1 inside the closed primitive (on the disk of radius 0.9 in
+/// z = 0 for the plane and the disk).
+Eigen::Vector3d interior_point(const std::string& shape, std::mt19937_64& rng);
+
+/// `count` cases of a suite family for one shape (a name from shape_names()) or for "all"
+/// (shapes in turn), deterministic in `seed`, as JSON case objects.
 /// benign: M = Tr·Rz·Ry·Rx·Sc with log-uniform scales in [0.1, 10], angles uniform in
-/// (−180°, 180°), centres within 10 of the origin; rays from ten object sizes away, half aimed
-/// inside the object (they hit), half at its bounding cube. Throws std::invalid_argument for an
-/// unknown suite.
-std::vector<nlohmann::ordered_json> suite_json(const std::string& suite, std::size_t count,
-                                              std::uint64_t seed);
+/// (−180°, 180°), centres within 10 of the origin. Even cases hit by construction: from 3 to 30
+/// object radii away in object space, aimed at a point at least 0.1 deep inside the solid (on
+/// the disk of radius 0.9, for the plane and the disk). Odd cases miss by construction: their
+/// object-space line passes 1.9 to 3 from the centre, beyond the circumscribed ball (radius
+/// √3) of every bounded primitive; for the plane they point away from it. Either way the
+/// answer holds with a margin of 0.1 in object space. Throws std::invalid_argument for an
+/// unknown family or shape.
+std::vector<nlohmann::ordered_json> suite_json(const std::string& family, const std::string& shape,
+                                              std::size_t count, std::uint64_t seed);
 
 /// The same cases parsed, as the tests and benchmarks use them: exactly what
 /// `rayform generate` writes.
-std::vector<Case> suite_cases(const std::string& suite, std::size_t count, std::uint64_t seed);
+std::vector<Case> suite_cases(const std::string& family, const std::string& shape, std::size_t count,
+                              std::uint64_t seed);
 
 /// Writes the cases of suite_json, one JSON line each.
-void write_suite(std::ostream& out, const std::string& suite, std::size_t count, std::uint64_t seed);
+void write_suite(std::ostream& out, const std::string& family, const std::string& shape, std::size_t count,
+                 std::uint64_t seed);
 
 }  // namespace rayform::cases

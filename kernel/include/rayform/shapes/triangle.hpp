@@ -1,0 +1,80 @@
+// Watertight ray/triangle intersection (Woop, Benthin & Wald, JCGT 2(1), 2013).
+#pragma once
+
+#include <cmath>
+#include <optional>
+#include <utility>
+
+#include "rayform/object_hit.hpp"
+
+namespace rayform {
+
+/// The per-ray part of the watertight test: the axis kz of the direction's largest component
+/// becomes "forward", kx and ky the other two (swapped when v_kz < 0, which keeps the winding),
+/// and the shear (S_x, S_y, S_z) = (v_kx, v_ky, 1)/v_kz maps the ray onto the +z axis.
+/// |S_x|, |S_y| ≤ 1 because kz holds the largest component.
+template <class T>
+struct ShearedRay {
+  Vector3<T> origin;
+  int kx, ky, kz;
+  T sx, sy, sz;
+
+  explicit ShearedRay(const BasicRay<T>& ray) : origin(ray.origin) {
+    const Vector3<T> magnitude = ray.direction.cwiseAbs();
+    kz = magnitude.x() >= magnitude.y() ? (magnitude.x() >= magnitude.z() ? 0 : 2)
+                                        : (magnitude.y() >= magnitude.z() ? 1 : 2);
+    kx = (kz + 1) % 3;
+    ky = (kx + 1) % 3;
+    if (ray.direction[kz] < T(0)) std::swap(kx, ky);
+    sx = ray.direction[kx] / ray.direction[kz];
+    sy = ray.direction[ky] / ray.direction[kz];
+    sz = T(1) / ray.direction[kz];
+  }
+};
+
+/// A ray's hit with one triangle: its parameter and unnormalised barycentric weights.
+template <class T>
+struct TriangleCrossing {
+  T t;
+  T u, v, w;  ///< weights of vertices a, b, c; their sum is the determinant
+};
+
+/// c_x·b_y − c_y·b_x as the watertight test needs it: its sign is exact whenever it decides
+/// anything. Rounded to nearest, fl(p − q) is 0 only when the rounded products p and q are
+/// equal; then the exact value is the difference of their rounding errors, which FMA gives
+/// exactly, and that difference is rounded once. Swapping the operands (the neighbour
+/// triangle across a shared edge) negates the result exactly. (Woop et al. fall back to double
+/// for float; for double this error-free form is the fallback.) Assumes no underflow.
+template <class T>
+RAYFORM_INLINE T edge_function(T cx, T by, T cy, T bx) {
+  const T p = cx * by, q = cy * bx;
+  const T e = p - q;
+  if (e != T(0)) return e;
+  return std::fma(cx, by, -p) - std::fma(cy, bx, -q);
+}
+
+/// Where the ray crosses the closed triangle (a, b, c), or nothing. A ray through an edge or
+/// a vertex shared by two triangles hits at least one of them: the edge functions of a shared
+/// edge are computed from the same sheared vertices and are exact negatives of each other, so
+/// no crack opens between them (the watertight property). A ray in the triangle's plane
+/// (determinant 0) misses. t is not checked against the ray's interval here.
+template <class T>
+RAYFORM_INLINE std::optional<TriangleCrossing<T>> cross_triangle(const ShearedRay<T>& r,
+                                                                 const Vector3<T>& a,
+                                                                 const Vector3<T>& b,
+                                                                 const Vector3<T>& c) {
+  const Vector3<T> pa = a - r.origin, pb = b - r.origin, pc = c - r.origin;
+  const T ax = pa[r.kx] - r.sx * pa[r.kz], ay = pa[r.ky] - r.sy * pa[r.kz];
+  const T bx = pb[r.kx] - r.sx * pb[r.kz], by = pb[r.ky] - r.sy * pb[r.kz];
+  const T cx = pc[r.kx] - r.sx * pc[r.kz], cy = pc[r.ky] - r.sy * pc[r.kz];
+  const T u = edge_function(cx, by, cy, bx);
+  const T v = edge_function(ax, cy, ay, cx);
+  const T w = edge_function(bx, ay, by, ax);
+  if ((u < T(0) || v < T(0) || w < T(0)) && (u > T(0) || v > T(0) || w > T(0))) return std::nullopt;
+  const T determinant = u + v + w;
+  if (determinant == T(0)) return std::nullopt;
+  const T tz = u * (r.sz * pa[r.kz]) + v * (r.sz * pb[r.kz]) + w * (r.sz * pc[r.kz]);
+  return TriangleCrossing<T>{tz / determinant, u, v, w};
+}
+
+}  // namespace rayform
