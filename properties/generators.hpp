@@ -3,10 +3,14 @@
 
 #include <rapidcheck.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "rayform/rayform.hpp"
+#include "suites.hpp"
 
 namespace rayform::properties {
 
@@ -120,6 +124,166 @@ inline rc::Gen<Ray> aimed_ray(const Transform& m) {
                         const Eigen::Vector3d target = world(depth * to);
                         return Ray{origin, length * (target - origin)};
                       });
+}
+
+}  // namespace rayform::properties
+
+namespace rayform::properties {
+
+/// The kinds of object-space rays the shape properties draw from.
+enum class RayKind {
+  aimed,     ///< from 3 to 30 away through a point 0.1 deep inside: hits, with margin 0.1
+  missing,   ///< a line 1.9 to 3 from the centre (the plane: pointing away): misses, margin 0.1
+  inside,    ///< from a point 0.1 deep inside, any direction (closed shapes): hits on the way out
+  boundary,  ///< through an edge, rim, apex, corner or mesh edge: hit/miss not predetermined
+  grazing,   ///< tangent to the sphere or the cylinder's side, offset by ±10^-k, k in [1, 17]
+  far,       ///< aimed, but from 10^2 to 10^12 away
+};
+
+inline const char* to_string(RayKind kind) {
+  switch (kind) {
+    case RayKind::aimed: return "aimed";
+    case RayKind::missing: return "missing";
+    case RayKind::inside: return "inside";
+    case RayKind::boundary: return "boundary";
+    case RayKind::grazing: return "grazing";
+    case RayKind::far: return "far";
+  }
+  return "?";
+}
+
+/// Whether the kind's answer is known by construction (with a margin of 0.1 in object space).
+inline bool decided(RayKind kind) {
+  return kind == RayKind::aimed || kind == RayKind::missing || kind == RayKind::inside || kind == RayKind::far;
+}
+
+/// A point of the shape's boundary where surface parts meet, or a point of a cap or base, in
+/// object space: box edges and corners, the cylinder's rims and caps, the cone's apex, rim and
+/// base, the disk's rim, the octahedron's edges and vertices (the sphere and plane have none:
+/// a surface point).
+inline Eigen::Vector3d boundary_point(const std::string& shape, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> pick(0, 2);
+  const double angle = 3.141592653589793 * unit(rng);
+  const Eigen::Vector3d rim(std::cos(angle), std::sin(angle), 0);
+  const double sign = unit(rng) < 0 ? -1 : 1;
+  if (shape == "box") {
+    Eigen::Vector3d p(sign, unit(rng) < 0 ? -1 : 1, unit(rng));  // an edge, or a corner
+    if (pick(rng) == 0) p.z() = sign;
+    std::swap(p[pick(rng)], p[2]);
+    return p;
+  }
+  if (shape == "cylinder") return pick(rng) == 0 ? Eigen::Vector3d(0.5 * unit(rng), 0.5 * unit(rng), sign) : Eigen::Vector3d(rim.x(), rim.y(), sign);
+  if (shape == "cone") {
+    const int which = pick(rng);
+    if (which == 0) return {0, 0, 1};
+    return which == 1 ? Eigen::Vector3d(rim.x(), rim.y(), -1) : Eigen::Vector3d(0.5 * unit(rng), 0.5 * unit(rng), -1);
+  }
+  if (shape == "disk") return rim;
+  if (shape == "mesh") {  // a point of an octahedron edge, or a vertex when s = 1
+    const double s = pick(rng) == 0 ? 1 : 0.5 * (unit(rng) + 1);
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    const int i = pick(rng), j = (i + 1) % 3;
+    p[i] = sign * s;
+    p[j] = (unit(rng) < 0 ? -1 : 1) * (1 - s);
+    return p;
+  }
+  if (shape == "sphere") return Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 2).normalized();
+  return {unit(rng), unit(rng), 0};  // plane
+}
+
+/// A tangent line to the sphere or the cylinder's side, moved off the surface along the normal
+/// by a relative ±10^-k; other shapes get a boundary ray.
+inline cases::ObjectRay grazing_ray(const std::string& shape, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(-1, 1);
+  Eigen::Vector3d p, n;
+  if (shape == "sphere") {
+    p = n = Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 2).normalized();
+  } else {
+    const double angle = 3.141592653589793 * unit(rng);
+    n = {std::cos(angle), std::sin(angle), 0};
+    p = n + Eigen::Vector3d(0, 0, 0.9 * unit(rng));
+  }
+  const Eigen::Vector3d d = n.unitOrthogonal();
+  const double offset = (unit(rng) < 0 ? -1 : 1) * std::pow(10.0, -std::uniform_int_distribution<int>(1, 17)(rng));
+  return {p + offset * n - 5 * d, d};
+}
+
+/// An object-space ray of `kind` for `shape`, from a seed RapidCheck draws (so the case is
+/// reproduced from the printed counterexample).
+inline cases::ObjectRay object_ray(const std::string& shape, RayKind kind, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  switch (kind) {
+    case RayKind::aimed: return cases::benign_object_ray(shape, true, rng);
+    case RayKind::missing: return cases::benign_object_ray(shape, false, rng);
+    case RayKind::inside: {
+      const Eigen::Vector3d d = Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 1e-3);
+      return {cases::interior_point(shape, rng), d};
+    }
+    case RayKind::boundary: {
+      const Eigen::Vector3d target = boundary_point(shape, rng);
+      const Eigen::Vector3d origin = 5 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 2).normalized();
+      return {origin, target - origin};
+    }
+    case RayKind::grazing:
+      if (shape == "sphere" || shape == "cylinder") return grazing_ray(shape, rng);
+      return object_ray(shape, RayKind::boundary, seed);
+    case RayKind::far: {
+      cases::ObjectRay r = cases::benign_object_ray(shape, true, rng);
+      const Eigen::Vector3d target = r.origin + r.direction;
+      r.origin *= std::pow(10.0, std::uniform_real_distribution<double>(1, 11)(rng));
+      r.direction = target - r.origin;
+      return r;
+    }
+  }
+  return {};
+}
+
+/// The ray kinds that make sense for a shape: open shapes have no inside.
+inline rc::Gen<RayKind> ray_kind(const std::string& shape) {
+  if (shape == "plane" || shape == "disk") {
+    return rc::gen::element(RayKind::aimed, RayKind::missing, RayKind::boundary, RayKind::far);
+  }
+  return rc::gen::element(RayKind::aimed, RayKind::missing, RayKind::inside, RayKind::boundary,
+                          RayKind::grazing, RayKind::far);
+}
+
+/// The object-space ray r taken to the world by m, its direction scaled by 10^±3.
+inline Ray world_ray(const Transform& m, const cases::ObjectRay& r, double length) {
+  const Eigen::Matrix4d& f = m.world_from_object();
+  return {f.topLeftCorner<3, 3>() * r.origin + f.topRightCorner<3, 1>(),
+          length * (f.topLeftCorner<3, 3>() * r.direction)};
+}
+
+/// A primitive by name; the mesh is the suites' octahedron.
+inline cases::AnyShape make_shape(const std::string& name) {
+  if (name == "mesh") return cases::octahedron();
+  for (const cases::AnyShape& s : {cases::AnyShape(Sphere{}), cases::AnyShape(Plane{}), cases::AnyShape(Disk{}),
+                                   cases::AnyShape(Box{}), cases::AnyShape(Cylinder{}), cases::AnyShape(Cone{})}) {
+    if (cases::shape_name(s) == name) return s;
+  }
+  throw std::invalid_argument("unknown shape " + name);
+}
+
+/// A case for the shape properties: a primitive, a transform, a ray of a known kind.
+struct ShapeCase {
+  std::string shape_name;
+  cases::AnyShape shape;
+  BuiltTransform built;
+  RayKind kind;
+  Ray ray;
+};
+
+inline rc::Gen<ShapeCase> shape_case(const rc::Gen<BuiltTransform>& transforms) {
+  return rc::gen::exec([transforms] {
+    const std::string name = *rc::gen::elementOf(cases::shape_names());
+    const BuiltTransform built = *transforms;
+    const RayKind kind = *ray_kind(name);
+    const auto seed = *rc::gen::arbitrary<std::uint64_t>();
+    const double length = *log_uniform(-3, 3);
+    return ShapeCase{name, make_shape(name), built, kind, world_ray(built.transform, object_ray(name, kind, seed), length)};
+  });
 }
 
 }  // namespace rayform::properties

@@ -22,3 +22,69 @@ TEST_CASE("Properties, the fast kernel agrees with the exact reference", "[prope
     RC_ASSERT(std::abs(fast->t - t) <= bounds.t + 0.5 * (std::nextafter(t, INFINITY) - t));
   });
 }
+
+namespace {
+
+/// The reference's answer and the fast kernel's for a shape case.
+std::pair<reference::Answer, std::optional<Hit>> both(const cases::AnyShape& shape, const Transform& m, const Ray& ray) {
+  return std::visit(
+      [&](const auto& s) { return std::make_pair(reference::intersect(s, m, ray), intersect(Instance{s, m}, ray)); },
+      shape);
+}
+
+double t_bound(const cases::AnyShape& shape, const Transform& m, const Ray& ray, const reference::Answer& a) {
+  const double t = a.hit->rounded.t;
+  return std::visit([&](const auto& s) { return testing::fast_t_bound(s, m, ray, a); }, shape) +
+         0.5 * (std::nextafter(std::abs(t), INFINITY) - std::abs(t));
+}
+
+/// Whether the object-space line's error stays below half the construction margin of 0.1
+/// over the stretch that decides the answer (t up to 40/|v'|: origins at most 33 from the centre;
+/// far origins are scaled to stay there in units of |v'|).
+bool within_margin(const Transform& m, const Ray& ray) {
+  const auto [d_o, d_v] = testing::object_ray_errors(m, ray.origin, ray.direction);
+  const Ray r = to_object_space(m, ray);
+  const double reach = (r.origin.norm() + 3) / r.direction.norm();
+  return d_o + reach * d_v < 0.05;
+}
+
+}  // namespace
+
+TEST_CASE("Properties, every primitive agrees with the exact reference", "[properties][reference]") {
+  rc::prop("hit/miss where decided by construction, t within the derived bound", [] {
+    const auto c = *shape_case(seed_order_transform());
+    RC_TAG(c.shape_name, to_string(c.kind));
+    const auto [exact, fast] = both(c.shape, c.built.transform, c.ray);
+    if (decided(c.kind) && within_margin(c.built.transform, c.ray)) {
+      RC_ASSERT(exact.hit.has_value() == (c.kind != RayKind::missing));
+      RC_ASSERT(fast.has_value() == exact.hit.has_value());
+    }
+    if (!exact.hit || !fast || !decided(c.kind)) return;
+    RC_ASSERT(std::abs(fast->t - exact.hit->rounded.t) <= t_bound(c.shape, c.built.transform, c.ray, exact));
+  });
+}
+
+TEST_CASE("Properties, moving the origin back along v by s shifts t by s", "[properties][reference]") {
+  rc::prop("t(o − s·v, t_min = s) = t(o) + s, on exactly representable rays", [] {
+    const auto c = *shape_case(seed_order_transform());
+    RC_PRE(decided(c.kind));
+    // Origin and direction on the grid 2^-20 (|o| < 2^30, |v| < 2^20 here), s a small integer:
+    // o − s·v is then exact, so both rays lie on the same exact line and t_min = s cuts it
+    // at the same point as t_min = 0 did; the exact answers differ by s exactly.
+    const auto grid = [](const Eigen::Vector3d& x) { return x.unaryExpr([](double e) { return std::ldexp(std::round(std::ldexp(e, 20)), -20); }); };
+    const Ray ray{grid(c.ray.origin), grid(c.ray.direction)};
+    RC_PRE(!ray.direction.isZero(0.0) && ray.origin.cwiseAbs().maxCoeff() < 0x1p30 &&
+           ray.direction.cwiseAbs().maxCoeff() < 0x1p20);
+    const double s = *rc::gen::inRange(1, 9);
+    const Ray moved{ray.origin - s * ray.direction, ray.direction, s};
+    const auto [exact, fast] = both(c.shape, c.built.transform, ray);
+    const auto [exact_moved, fast_moved] = both(c.shape, c.built.transform, moved);
+    RC_ASSERT(exact.hit.has_value() == exact_moved.hit.has_value());
+    if (!exact.hit) return;
+    RC_PRE(fast.has_value() && fast_moved.has_value());
+    const double allowed = t_bound(c.shape, c.built.transform, ray, exact) +
+                           t_bound(c.shape, c.built.transform, moved, exact_moved) +
+                           0.5 * (std::nextafter(fast->t + s, INFINITY) - (fast->t + s));
+    RC_ASSERT(std::abs(fast_moved->t - (fast->t + s)) <= allowed);
+  });
+}
