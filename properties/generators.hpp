@@ -157,58 +157,6 @@ inline bool decided(RayKind kind) {
   return kind == RayKind::aimed || kind == RayKind::missing || kind == RayKind::inside || kind == RayKind::far;
 }
 
-/// A point of the shape's boundary where surface parts meet, or a point of a cap or base, in
-/// object space: box edges and corners, the cylinder's rims and caps, the cone's apex, rim and
-/// base, the disk's rim, the octahedron's edges and vertices (the sphere and plane have none:
-/// a surface point).
-inline Eigen::Vector3d boundary_point(const std::string& shape, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> unit(-1, 1);
-  std::uniform_int_distribution<int> pick(0, 2);
-  const double angle = 3.141592653589793 * unit(rng);
-  const Eigen::Vector3d rim(std::cos(angle), std::sin(angle), 0);
-  const double sign = unit(rng) < 0 ? -1 : 1;
-  if (shape == "box") {
-    Eigen::Vector3d p(sign, unit(rng) < 0 ? -1 : 1, unit(rng));  // an edge, or a corner
-    if (pick(rng) == 0) p.z() = sign;
-    std::swap(p[pick(rng)], p[2]);
-    return p;
-  }
-  if (shape == "cylinder") return pick(rng) == 0 ? Eigen::Vector3d(0.5 * unit(rng), 0.5 * unit(rng), sign) : Eigen::Vector3d(rim.x(), rim.y(), sign);
-  if (shape == "cone") {
-    const int which = pick(rng);
-    if (which == 0) return {0, 0, 1};
-    return which == 1 ? Eigen::Vector3d(rim.x(), rim.y(), -1) : Eigen::Vector3d(0.5 * unit(rng), 0.5 * unit(rng), -1);
-  }
-  if (shape == "disk") return rim;
-  if (shape == "mesh") {  // a point of an octahedron edge, or a vertex when s = 1
-    const double s = pick(rng) == 0 ? 1 : 0.5 * (unit(rng) + 1);
-    Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    const int i = pick(rng), j = (i + 1) % 3;
-    p[i] = sign * s;
-    p[j] = (unit(rng) < 0 ? -1 : 1) * (1 - s);
-    return p;
-  }
-  if (shape == "sphere") return Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 2).normalized();
-  return {unit(rng), unit(rng), 0};  // plane
-}
-
-/// A tangent line to the sphere or the cylinder's side, moved off the surface along the normal
-/// by a relative ±10^-k; other shapes get a boundary ray.
-inline cases::ObjectRay grazing_ray(const std::string& shape, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> unit(-1, 1);
-  Eigen::Vector3d p, n;
-  if (shape == "sphere") {
-    p = n = Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 2).normalized();
-  } else {
-    const double angle = 3.141592653589793 * unit(rng);
-    n = {std::cos(angle), std::sin(angle), 0};
-    p = n + Eigen::Vector3d(0, 0, 0.9 * unit(rng));
-  }
-  const Eigen::Vector3d d = n.unitOrthogonal();
-  const double offset = (unit(rng) < 0 ? -1 : 1) * std::pow(10.0, -std::uniform_int_distribution<int>(1, 17)(rng));
-  return {p + offset * n - 5 * d, d};
-}
-
 /// An object-space ray of `kind` for `shape`, from a seed RapidCheck draws (so the case is
 /// reproduced from the printed counterexample).
 inline cases::ObjectRay object_ray(const std::string& shape, RayKind kind, std::uint64_t seed) {
@@ -221,14 +169,8 @@ inline cases::ObjectRay object_ray(const std::string& shape, RayKind kind, std::
       const Eigen::Vector3d d = Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 1e-3);
       return {cases::interior_point(shape, rng), d};
     }
-    case RayKind::boundary: {
-      const Eigen::Vector3d target = boundary_point(shape, rng);
-      const Eigen::Vector3d origin = 5 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 2).normalized();
-      return {origin, target - origin};
-    }
-    case RayKind::grazing:
-      if (shape == "sphere" || shape == "cylinder") return grazing_ray(shape, rng);
-      return object_ray(shape, RayKind::boundary, seed);
+    case RayKind::boundary: return cases::boundary_object_ray(shape, rng);
+    case RayKind::grazing: return cases::grazing_object_ray(shape, rng);
     case RayKind::far: {
       cases::ObjectRay r = cases::benign_object_ray(shape, true, rng);
       const Eigen::Vector3d target = r.origin + r.direction;

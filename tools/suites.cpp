@@ -72,32 +72,142 @@ ObjectRay benign_object_ray(const std::string& shape, bool hit, Rng& rng) {
   return {closest - uniform(rng, 3, 30) * d, d};
 }
 
+Eigen::Vector3d boundary_point(const std::string& shape, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> pick(0, 2);
+  const double angle = 3.141592653589793 * unit(rng);
+  const Eigen::Vector3d rim(std::cos(angle), std::sin(angle), 0);
+  const double sign = unit(rng) < 0 ? -1 : 1;
+  if (shape == "box") {
+    Eigen::Vector3d p(sign, unit(rng) < 0 ? -1 : 1, unit(rng));  // an edge, or a corner
+    if (pick(rng) == 0) p.z() = sign;
+    std::swap(p[pick(rng)], p[2]);
+    return p;
+  }
+  if (shape == "cylinder") return pick(rng) == 0 ? Eigen::Vector3d(0.5 * unit(rng), 0.5 * unit(rng), sign) : Eigen::Vector3d(rim.x(), rim.y(), sign);
+  if (shape == "cone") {
+    const int which = pick(rng);
+    if (which == 0) return {0, 0, 1};
+    return which == 1 ? Eigen::Vector3d(rim.x(), rim.y(), -1) : Eigen::Vector3d(0.5 * unit(rng), 0.5 * unit(rng), -1);
+  }
+  if (shape == "disk") return rim;
+  if (shape == "mesh") {  // a point of an octahedron edge, or a vertex when s = 1
+    const double s = pick(rng) == 0 ? 1 : 0.5 * (unit(rng) + 1);
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    const int i = pick(rng), j = (i + 1) % 3;
+    p[i] = sign * s;
+    p[j] = (unit(rng) < 0 ? -1 : 1) * (1 - s);
+    return p;
+  }
+  if (shape == "sphere") return Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 2).normalized();
+  return {unit(rng), unit(rng), 0};  // plane
+}
+
+ObjectRay boundary_object_ray(const std::string& shape, Rng& rng) {
+  std::uniform_real_distribution<double> unit(-1, 1);
+  const Eigen::Vector3d target = boundary_point(shape, rng);
+  const Eigen::Vector3d origin = 5 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 2).normalized();
+  return {origin, target - origin};
+}
+
+ObjectRay grazing_object_ray(const std::string& shape, Rng& rng) {
+  if (shape != "sphere" && shape != "cylinder") return boundary_object_ray(shape, rng);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  Eigen::Vector3d p, n;
+  if (shape == "sphere") {
+    p = n = Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 2).normalized();
+  } else {
+    const double angle = 3.141592653589793 * unit(rng);
+    n = {std::cos(angle), std::sin(angle), 0};
+    p = n + Eigen::Vector3d(0, 0, 0.9 * unit(rng));
+  }
+  const Eigen::Vector3d d = n.unitOrthogonal();
+  const double offset = (unit(rng) < 0 ? -1 : 1) * std::pow(10.0, -std::uniform_int_distribution<int>(1, 17)(rng));
+  return {p + offset * n - 5 * d, d};
+}
+
 namespace {
 
-nlohmann::ordered_json benign_case(const std::string& shape, std::size_t i, Rng& rng) {
+/// A transform as a list of steps, M = Tr·Rz·Ry·Rx·Sc.
+nlohmann::json seed_order_steps(const Eigen::Vector3d& scale, const Eigen::Vector3d& degrees, const Eigen::Vector3d& centre) {
+  return {{{"scale", array(scale)}}, {{"rotate_x", degrees.x()}}, {{"rotate_y", degrees.y()}},
+          {{"rotate_z", degrees.z()}}, {{"translate", array(centre)}}};
+}
+
+/// One case of a family (see suite_json) for one shape; `i` even and odd alternate where a
+/// family has two sides (hit and miss, t_min = 0 and t_min > 0).
+nlohmann::ordered_json family_case(const std::string& family, const std::string& shape, std::size_t i, Rng& rng) {
   const auto log_uniform = [&](double lo, double hi) { return std::exp(uniform(rng, std::log(lo), std::log(hi))); };
-  const Eigen::Vector3d scale(log_uniform(0.1, 10), log_uniform(0.1, 10), log_uniform(0.1, 10));
-  const double rx = uniform(rng, -180, 180), ry = uniform(rng, -180, 180), rz = uniform(rng, -180, 180);
-  const Eigen::Vector3d centre(uniform(rng, -10, 10), uniform(rng, -10, 10), uniform(rng, -10, 10));
-  const nlohmann::json steps = {{{"scale", array(scale)}}, {{"rotate_x", rx}}, {{"rotate_y", ry}},
-                                {{"rotate_z", rz}}, {{"translate", array(centre)}}};
+  Eigen::Vector3d scale(log_uniform(0.1, 10), log_uniform(0.1, 10), log_uniform(0.1, 10));
+  Eigen::Vector3d degrees(uniform(rng, -180, 180), uniform(rng, -180, 180), uniform(rng, -180, 180));
+  Eigen::Vector3d centre(uniform(rng, -10, 10), uniform(rng, -10, 10), uniform(rng, -10, 10));
+  double t_min = 0;
+  ObjectRay r;
+  if (family == "benign") {
+    r = benign_object_ray(shape, i % 2 == 0, rng);
+  } else if (family == "grazing") {
+    r = grazing_object_ray(shape, rng);
+  } else if (family == "far") {
+    r = benign_object_ray(shape, true, rng);
+    const Eigen::Vector3d target = r.origin + r.direction;
+    r.origin = r.origin.normalized() * std::pow(10.0, uniform(rng, 2, 12));
+    r.direction = target - r.origin;
+  } else if (family == "scale") {
+    scale.setConstant(std::pow(10.0, uniform(rng, -8, 8)));
+    centre *= scale.x();
+    r = benign_object_ray(shape, i % 2 == 0, rng);
+  } else if (family == "flat") {
+    const double ratio = std::pow(10.0, uniform(rng, 0, 6));
+    scale = {1, 1, 1};
+    scale[static_cast<Eigen::Index>(i % 3)] = i % 2 == 0 ? 1 / ratio : ratio;
+    r = benign_object_ray(shape, i % 2 == 0, rng);
+  } else if (family == "surface") {
+    // From a point of the surface (rounded into world space, so on it only to rounding), in
+    // any direction; t_min = 0 or a small positive t_min that should skip the start point.
+    r = {boundary_point(shape, rng), Eigen::Vector3d(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1) + 1e-3)};
+    t_min = i % 2 == 0 ? 0.0 : 1e-6;
+  } else if (family == "axis") {
+    // Quarter turns, power-of-two scales, dyadic centres and directions with ±0 components.
+    for (int k = 0; k < 3; ++k) {
+      scale[k] = std::ldexp(1.0, std::uniform_int_distribution<int>(-3, 3)(rng));
+      degrees[k] = 90.0 * std::uniform_int_distribution<int>(0, 3)(rng);
+      centre[k] = 0.25 * std::uniform_int_distribution<int>(-8, 8)(rng);
+    }
+    r = benign_object_ray(shape, i % 2 == 0, rng);
+    const int keep = std::uniform_int_distribution<int>(0, 2)(rng);
+    for (int k = 0; k < 3; ++k) {
+      if (k != keep && uniform(rng, 0, 1) < 0.6) r.direction[k] = uniform(rng, 0, 1) < 0.5 ? 0.0 : -0.0;
+    }
+    r.origin = r.origin.unaryExpr([](double x) { return std::round(x * 4) / 4; });
+  } else if (family == "extreme") {
+    // Objects and offsets near 10^±150, where squares of coordinates reach double's limits.
+    const double size = std::pow(10.0, (i % 2 == 0 ? 1 : -1) * uniform(rng, 100, 150));
+    scale *= size;
+    centre *= size;
+    r = benign_object_ray(shape, true, rng);
+  } else {
+    throw std::invalid_argument("unknown suite \"" + family + "\"");
+  }
+  const nlohmann::json steps = seed_order_steps(scale, degrees, centre);
   const Transform m = parse_transform(steps);
-  const ObjectRay r = benign_object_ray(shape, i % 2 == 0, rng);
   const Eigen::Matrix4d& f = m.world_from_object();
   const Eigen::Vector3d origin = f.topLeftCorner<3, 3>() * r.origin + f.topRightCorner<3, 1>();
-  const Eigen::Vector3d direction = uniform(rng, 0.5, 2) * (f.topLeftCorner<3, 3>() * r.direction);
+  Eigen::Vector3d direction = f.topLeftCorner<3, 3>() * r.direction;
+  if (family != "axis") direction *= uniform(rng, 0.5, 2);
   nlohmann::ordered_json line;
-  line["id"] = "benign-" + shape + "-" + std::to_string(i);
+  line["id"] = family + "-" + shape + "-" + std::to_string(i);
   line["shape"] = shape;
   if (shape == "mesh") line["mesh"] = shape_json(octahedron())["mesh"];
   line["transform"] = steps;
-  line["ray"] = {{"origin", array(origin)}, {"direction", array(direction)}, {"t_min", 0.0}};
+  line["ray"] = {{"origin", array(origin)}, {"direction", array(direction)}, {"t_min", t_min}};
   return line;
 }
 
 }  // namespace
 
-std::vector<std::string> suite_names() { return {"benign"}; }
+std::vector<std::string> suite_names() {
+  return {"benign", "grazing", "far", "scale", "flat", "surface", "axis", "extreme"};
+}
 
 Mesh octahedron() {
   std::vector<Eigen::Vector3d> vertices{{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
@@ -116,7 +226,10 @@ Mesh octahedron() {
 
 std::vector<nlohmann::ordered_json> suite_json(const std::string& family, const std::string& shape,
                                               std::size_t count, std::uint64_t seed) {
-  if (family != "benign") throw std::invalid_argument("unknown suite \"" + family + "\"");
+  const auto families = suite_names();
+  if (std::find(families.begin(), families.end(), family) == families.end()) {
+    throw std::invalid_argument("unknown suite \"" + family + "\"");
+  }
   const auto& names = shape_names();
   if (shape != "all" && std::find(names.begin(), names.end(), shape) == names.end()) {
     throw std::invalid_argument("unknown shape \"" + shape + "\"");
@@ -128,7 +241,7 @@ std::vector<nlohmann::ordered_json> suite_json(const std::string& family, const 
     // With "all", shape k takes cases k, k + 7, ...: pairs of hit and miss alternate per shape.
     const std::string& s = shape == "all" ? names[i % names.size()] : shape;
     const std::size_t index = shape == "all" ? i / names.size() : i;
-    lines.push_back(benign_case(s, index, rng));
+    lines.push_back(family_case(family, s, index, rng));
   }
   return lines;
 }

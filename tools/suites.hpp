@@ -32,6 +32,20 @@ ObjectRay benign_object_ray(const std::string& shape, bool hit, std::mt19937_64&
 /// z = 0 for the plane and the disk).
 Eigen::Vector3d interior_point(const std::string& shape, std::mt19937_64& rng);
 
+/// A point of the shape's boundary where surface parts meet, or of a cap or base, in object
+/// space: box edges and corners, the cylinder's rims and caps, the cone's apex, rim and base,
+/// the disk's rim, the octahedron's edges and vertices (for the sphere and the plane: a
+/// surface point).
+Eigen::Vector3d boundary_point(const std::string& shape, std::mt19937_64& rng);
+
+/// A ray from 5 away through boundary_point.
+ObjectRay boundary_object_ray(const std::string& shape, std::mt19937_64& rng);
+
+/// A line tangent to the sphere or to the cylinder's side, moved off the surface along the
+/// normal by ±10^-k, k in [1, 17]: a grazing ray, hit or miss by a hair. Other shapes get a
+/// ray through a boundary point.
+ObjectRay grazing_object_ray(const std::string& shape, std::mt19937_64& rng);
+
 /// `count` cases of a suite family for one shape (a name from shape_names()) or for "all"
 /// (shapes in turn), deterministic in `seed`, as JSON case objects.
 /// benign: M = Tr·Rz·Ry·Rx·Sc with log-uniform scales in [0.1, 10], angles uniform in
