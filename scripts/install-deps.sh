@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev      # the rayform tool
   catch2 librapidcheck-dev libbenchmark-dev       # tests, properties, benchmarks
   libtbb-dev
+  gnuplot-nox                                     # the report's plots
 )
 
 missing=()

@@ -32,5 +32,9 @@ endif()
 
 if(TARGET rayform_reference)
   rayform_add_test(test_reference test_reference.cpp)
+  add_test(NAME rayform_report_files
+           COMMAND ${CMAKE_COMMAND} -DRAYFORM=$<TARGET_FILE:rayform> -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/report_files.cmake)
+  set_tests_properties(rayform_report_files PROPERTIES LABELS unit)
   target_link_libraries(test_reference PRIVATE rayform_cases rayform_testing)
 endif()

@@ -5,6 +5,7 @@
 
 #include "cases.hpp"
 #include "example.hpp"
+#include "report.hpp"
 #include "suites.hpp"
 #include "variants.hpp"
 #ifdef RAYFORM_HAVE_REFERENCE
@@ -59,6 +60,18 @@ int main(int argc, char** argv) {
   check->add_option("--mode", mode, "the variant to check (default fast)")
       ->check(CLI::IsMember(rayform::cases::variant_names()));
   check->add_option("file", input, "JSON-lines file, or - for standard input");
+
+  auto* report = app.add_subcommand(
+      "report", "Every variant against the exact reference, per primitive and suite family: "
+                "DIR/report.md, DIR/report.json and plots (gnuplot)");
+  rayform::cases::ReportOptions report_options;
+  std::string report_suite = "all";
+  report->add_option("--suite", report_suite,
+                     "a built-in family, all of them (default), or a JSON-lines file of cases");
+  report->add_option("--cases", report_options.cases, "cases per primitive and family (default 1000)")
+      ->check(CLI::PositiveNumber);
+  report->add_option("--seed", report_options.seed, "random seed (default 1)");
+  report->add_option("--out", report_options.out, "output directory (default report)");
 #endif
 
   try {
@@ -80,6 +93,24 @@ int main(int argc, char** argv) {
     rayform::cases::write_suite(std::cout, suite, shape, count, seed);
     return 0;
   }
+#ifdef RAYFORM_HAVE_REFERENCE
+  if (app.got_subcommand("report")) {
+    const auto families = rayform::cases::suite_names();
+    if (report_suite == "all") {
+      report_options.families = families;
+    } else if (std::find(families.begin(), families.end(), report_suite) != families.end()) {
+      report_options.families = {report_suite};
+    } else {
+      report_options.file = report_suite;
+    }
+    try {
+      return rayform::cases::run_report(report_options);
+    } catch (const std::exception& error) {
+      std::cerr << "rayform report: " << error.what() << "\n";
+      return 2;
+    }
+  }
+#endif
   std::ifstream file;
   std::istream* in = open_input(input, file);
   if (!in) return 2;

@@ -2,6 +2,7 @@
 #include "variants.hpp"
 
 #include <stdexcept>
+#include <type_traits>
 
 #include "rayform/baselines.hpp"
 #ifdef RAYFORM_HAVE_REFERENCE
@@ -20,6 +21,30 @@ std::optional<Hit> seed(const Case& c) {
   return std::visit(
       [&](const auto& shape) { return baseline::intersect_seed(Instance{shape, c.transform}, c.ray); },
       c.shape);
+}
+
+/// The fast algorithm in single precision throughout: the matrices, the object-space ray,
+/// the primitive and the normal in float; only the result is widened to double.
+std::optional<Hit> single_precision(const Case& c) {
+  if (std::holds_alternative<Mesh>(c.shape)) throw CaseError("the float variant has no mesh intersector");
+  const Eigen::Matrix4f inverse = c.transform.object_from_world().cast<float>();
+  const Eigen::Vector3f origin = c.ray.origin.cast<float>(), direction = c.ray.direction.cast<float>();
+  const BasicRay<float> object{inverse.topLeftCorner<3, 3>() * origin + inverse.topRightCorner<3, 1>(),
+                               inverse.topLeftCorner<3, 3>() * direction, static_cast<float>(c.ray.t_min),
+                               static_cast<float>(c.ray.t_max)};
+  const auto found = std::visit(
+      [&](const auto& shape) -> std::optional<ObjectHit<float>> {
+        if constexpr (std::is_same_v<std::decay_t<decltype(shape)>, Mesh>) {
+          return std::nullopt;
+        } else {
+          return shape.intersect(object);
+        }
+      },
+      c.shape);
+  if (!found) return std::nullopt;
+  const Eigen::Vector3f normal = (inverse.topLeftCorner<3, 3>().transpose() * found->normal).normalized();
+  const Eigen::Vector3f point = origin + found->t * direction;
+  return Hit{found->t, point.cast<double>(), normal.cast<double>(), found->point.cast<double>()};
 }
 
 std::optional<Hit> textbook(const Case& c) {
@@ -41,7 +66,7 @@ std::optional<Hit> exact(const Case& c) {
 }  // namespace
 
 std::vector<std::string> variant_names() {
-  std::vector<std::string> names{"fast", "textbook", "seed"};
+  std::vector<std::string> names{"fast", "float", "textbook", "seed"};
 #ifdef RAYFORM_HAVE_REFERENCE
   names.push_back("exact");
 #endif
@@ -51,6 +76,7 @@ std::vector<std::string> variant_names() {
 Evaluator evaluator(const std::string& name) {
   if (name == "fast") return fast;
   if (name == "seed") return seed;
+  if (name == "float") return single_precision;
   if (name == "textbook") return textbook;
 #ifdef RAYFORM_HAVE_REFERENCE
   if (name == "exact") return exact;
