@@ -46,20 +46,10 @@ AimedHit aimed_hit(const rc::Gen<BuiltTransform>& transforms) {
   return {built, ray, *hit};
 }
 
-/// Bound on |fl(A·p' + c) − fl(o + t·v)|₂ for a kernel hit: how far apart the object point
-/// taken to the world and the world point can be, though both come from the same t.
-/// p' = fl(o' + t·v') with o', v' within δo, δv of the exact object ray (object_ray_errors) and
-/// one FMA rounding, u·|p'|; and A·X = I exactly for the exact inverse X, so
-/// A·p' + c = o + t·v + A·(δo + t·δv + ε_p). Mapping back rounds by gamma(3)·(|A||p'| + |c|),
-/// the world point by u·|x|. Norm conversions ‖A‖₂ ≤ √3‖A‖∞. Doubled for second-order terms.
+/// testing::world_gap at a kernel hit: the object point taken to the world against the world
+/// point, both from the same t.
 double world_gap(const Transform& m, const Ray& ray, const Hit& hit) {
-  const auto [d_o, d_v] = testing::object_ray_errors(m, ray.origin, ray.direction);
-  const Eigen::Matrix4d& f = m.world_from_object();
-  const double norm_a = testing::k_root3 * testing::infinity_norm(f.topLeftCorner<3, 3>());
-  const double p = hit.object_point.norm(), t = std::abs(hit.t);
-  const double u = unit_roundoff<double>;
-  return 2 * (norm_a * (d_o + t * d_v + u * p) + gamma(3) * (norm_a * p + f.topRightCorner<3, 1>().norm()) +
-              u * hit.point.norm());
+  return testing::world_gap(m, ray.origin, ray.direction, hit.t, hit.object_point, hit.point);
 }
 
 /// Bound on the angle between the kernel's normal, ∝ fl(X_kᵀ·p') with the kernel's inverse

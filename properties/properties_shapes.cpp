@@ -37,20 +37,6 @@ void tag(const ShapeCase& c) {
            << "\nray " << c.ray.origin.transpose() << " + t·" << c.ray.direction.transpose() << "\n";
 }
 
-/// Bound on |M·(o' + t·v') − (o + t·v)|₂ at one t: o', v' within δo, δv of the exact object
-/// ray, and A·X = I exactly for the exact inverse X, so M·(o' + t·v') − (o + t·v) =
-/// A·(δo + t·δv + ε_p) with ε_p the rounding of o' + t·v' (u|p'|, FMA). Mapping back rounds by
-/// gamma(3)·(|A||p'| + |c|), the world point by u|x|. ‖A‖₂ ≤ √3‖A‖∞. Doubled for second order.
-double world_gap(const Transform& m, const Ray& ray, double t, const Eigen::Vector3d& p, const Eigen::Vector3d& x) {
-  const auto [d_o, d_v] = testing::object_ray_errors(m, ray.origin, ray.direction);
-  const Eigen::Matrix4d& f = m.world_from_object();
-  const double norm_a = testing::k_root3 * testing::infinity_norm(f.topLeftCorner<3, 3>());
-  const double u = unit_roundoff<double>;
-  t = std::abs(t);
-  return 2 * (norm_a * (d_o + t * d_v + u * p.norm()) +
-              gamma(3) * (norm_a * p.norm() + f.topRightCorner<3, 1>().norm()) + u * x.norm());
-}
-
 }  // namespace
 
 TEST_CASE("Shape properties, t is the same in world and object space", "[properties]") {
@@ -64,7 +50,7 @@ TEST_CASE("Shape properties, t is the same in world and object space", "[propert
     const Eigen::Matrix4d& f = c.built.transform.world_from_object();
     const Eigen::Vector3d mapped = f.topLeftCorner<3, 3>() * p + f.topRightCorner<3, 1>();
     RC_ASSERT((mapped - hit->world.point).norm() <=
-              world_gap(c.built.transform, c.ray, hit->world.t, p, hit->world.point));
+              testing::world_gap(c.built.transform, c.ray.origin, c.ray.direction, hit->world.t, p, hit->world.point));
   });
 }
 

@@ -70,10 +70,14 @@ TEST_CASE("Box, non-uniform scale: face normals through the inverse transpose", 
   const double c = std::sqrt(0.5);
   const auto hit = intersect(box, Ray{{10 * c, 10 * c, 0}, {-c, -c, 0}});
   REQUIRE(hit);
-  // cos 45° and sin 45° round once each, the object ray's 3-term products gamma(4), the face
-  // crossing gamma(2): t within gamma(8) relative. The normal adds the transpose product
-  // gamma(3) and the normalisation gamma(3) on top of the matrix entries: gamma(16) covers both.
-  CHECK(hit->t == Approx(8).epsilon(gamma(8)));
-  CHECK(hit->normal.x() == Approx(c).epsilon(gamma(16)));
-  CHECK(hit->normal.y() == Approx(c).epsilon(gamma(16)));
+  // t: with c₀ = fl(√½), the kernel's cos and sin of 45° and c₀ each within u of √½, and the
+  // origin's fl(10·c₀), the exact t of these doubles is 10(1 + δ) − 1/k, k = ½(c + s)c₀, within
+  // about 2u of 8. The kernel forms o'_x ≈ 5 within gamma(3)·5, which 1 − o'_x ≈ −4 turns into
+  // 15u/4 relative; the subtraction, v'_x's gamma(3) and the division add 5u: about 11u in all.
+  CHECK(hit->t == Approx(8).epsilon(gamma(12)));
+  // The normal is normalise(X_kᵀ·e_x) = normalise(½(cos, sin, 0)): the direction is within u of
+  // the diagonal (cos and sin within u of √½ each), normalising rounds the squared norm, the
+  // square root and the quotient (gamma(4)), and the test's c is within u of √½: gamma(7).
+  CHECK(hit->normal.x() == Approx(c).epsilon(gamma(7)));
+  CHECK(hit->normal.y() == Approx(c).epsilon(gamma(7)));
 }

@@ -25,7 +25,10 @@ TEST_CASE("Cone, a side hit has the normal (2x, 2y, w), normalised", "[cone]") {
   REQUIRE(hit);
   CHECK(hit->t == 4.5);
   const double r5 = std::sqrt(5.0);
-  CHECK(hit->normal.x() == Approx(-2 / r5).epsilon(gamma(4)));  // the normalisation's roundings
+  // Every intermediate is exact here (o_w = ½, D = ¼, c = 24.75, q = 5.5, t = 4.5, the gradient
+  // (−1, 0, ½)); normalising rounds the square root and the quotient, and the test's ∓k/√5
+  // rounds twice: within gamma(4).
+  CHECK(hit->normal.x() == Approx(-2 / r5).epsilon(gamma(4)));
   CHECK(hit->normal.z() == Approx(1 / r5).epsilon(gamma(4)));
   CHECK(hit->normal.y() == 0);
 }
@@ -39,8 +42,10 @@ TEST_CASE("Cone, base hits have normal −z; the rim belongs to side and base", 
   const auto rim = intersect(k_cone, Ray{{-5, 0, -1}, {1, 0, 0}});
   REQUIRE(rim);
   CHECK(rim->t == 4);
+  // On the side the root is exact (D = 1, c = 24, q = 6, t = 4), so the gradient is exactly
+  // (−2, 0, 1) and its normalisation the same double operations as here.
   const Eigen::Vector3d side = Eigen::Vector3d(-2, 0, 1).normalized();
-  CHECK((rim->normal == Eigen::Vector3d(0, 0, -1) || (rim->normal - side).norm() <= gamma(8)));
+  CHECK((rim->normal == Eigen::Vector3d(0, 0, -1) || rim->normal == side));
   // Above the apex, on the other nappe of x² + y² = w², nothing is hit.
   CHECK_FALSE(intersect(k_cone, Ray{{-5, 0, 2}, {1, 0, 0}}));
 }

@@ -14,9 +14,15 @@ TEST_CASE("Cylinder, a side hit has the radial normal", "[cylinder]") {
   // From (−5, 0.6, 0.5) along +x: x² = 1 − 0.36 = 0.64, enters at x = −0.8, t = 4.2.
   const auto hit = intersect(k_cylinder, Ray{{-5, 0.6, 0.5}, {1, 0, 0}});
   REQUIRE(hit);
-  CHECK(hit->t == Approx(4.2).epsilon(gamma(8)));  // 0.6² and 1 − 0.36 round; stable roots
-  CHECK(hit->normal.x() == Approx(-0.8).epsilon(gamma(8)));
-  CHECK(hit->normal.y() == Approx(0.6).epsilon(gamma(8)));
+  // y = fl(0.6): the exact t of the doubles, 5 − √(1 − y²), is within 0.1u of 4.2 (the literal
+  // within u). The kernel: c = 25 + y² − 1 ≈ 24.36 within 50u (2u relative), D = 1 − y² ≈ 0.64
+  // within 1.6u relative, √D and q = 5.8 within 1.3u, the near root c/q one more: about 4.4u,
+  // so t within gamma(8) relative.
+  CHECK(hit->t == Approx(4.2).epsilon(gamma(8)));
+  // The normal (p_x, p_y, 0) with p_x = −5 + t carries t's absolute error, 4.4u·4.2 < 19u, and
+  // normalising a vector of length ≈ 1 adds gamma(4) per component: within gamma(24) absolute.
+  CHECK(hit->normal.x() == Approx(-0.8).margin(gamma(24)));
+  CHECK(hit->normal.y() == Approx(0.6).margin(gamma(24)));
   CHECK(hit->normal.z() == 0);
 }
 

@@ -30,6 +30,17 @@ TEST_CASE("Mesh, a ray through the shared edge or a shared vertex hits exactly o
   }
 }
 
+TEST_CASE("Mesh, edge functions that round to zero get their exact sign, antisymmetrically", "[mesh]") {
+  // c_x·b_y − c_y·b_x with c_x = 1 + 2⁻⁵¹, b_y = 1, c_y = b_x = 1 + 2⁻⁵²: exactly
+  // (1 + 2⁻⁵¹) − (1 + 2⁻⁵¹ + 2⁻¹⁰⁴) = −2⁻¹⁰⁴, but both products round to 1 + 2⁻⁵¹, so the plain
+  // difference is 0 and would put the ray on the edge. The error-free fallback gives −2⁻¹⁰⁴,
+  // and the neighbour's operand order gives exactly its negative.
+  const double cx = 1 + 0x1p-51, by = 1, cy = 1 + 0x1p-52, bx = 1 + 0x1p-52;
+  REQUIRE(cx * by - cy * bx == 0);
+  CHECK(edge_function(cx, by, cy, bx) == -0x1p-104);
+  CHECK(edge_function(cy, bx, cx, by) == 0x1p-104);
+}
+
 TEST_CASE("Mesh, watertight: oblique rays through points of the shared diagonal never miss",
           "[mesh]") {
   // The diagonal's points are generally not representable after the shear, so the two

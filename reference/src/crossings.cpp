@@ -77,6 +77,18 @@ Problem object_space_problem(const Transform& transform, const Ray& ray) {
   return p;
 }
 
+std::vector<Root> quadratic_roots(const Rational& a, const Rational& b, const Rational& c) {
+  if (CGAL::is_zero(a)) {
+    if (CGAL::is_zero(b)) return {};
+    return {Root(-c / (2 * b))};
+  }
+  const Rational discriminant = b * b - a * c;
+  if (CGAL::is_negative(discriminant)) return {};
+  const Rational centre = -b / a;
+  if (CGAL::is_zero(discriminant)) return {Root(centre)};
+  return {Root(centre, -1 / a, discriminant), Root(centre, 1 / a, discriminant)};
+}
+
 Roots object_point(const Problem& p, const Root& t) {
   return {t * p.direction[0] + p.origin[0], t * p.direction[1] + p.origin[1],
           t * p.direction[2] + p.origin[2]};

@@ -34,6 +34,11 @@ struct Crossing {
   Roots normal;
 };
 
+/// The roots of a·t² + 2b·t + c = 0 as exact Roots (in no particular order: `resolve` sorts): one for a = 0 or a double root,
+/// none for D = b² − a·c < 0 or the degenerate a = b = 0 (a line lying in the quadric, or
+/// missing it everywhere).
+std::vector<Root> quadratic_roots(const Rational& a, const Rational& b, const Rational& c);
+
 /// The object-space point o' + t·v' of an exact t.
 Roots object_point(const Problem& problem, const Root& t);
 

@@ -31,20 +31,6 @@ void add_cap(const Problem& p, const Rational& h, int sign, std::vector<Crossing
   }
 }
 
-/// The roots of a·t² + 2b·t + c = 0 (a may be 0), as exact Roots; none for the degenerate
-/// a = b = 0 (the line lies in the quadric or misses it everywhere).
-std::vector<Root> quadratic_roots(const Rational& a, const Rational& b, const Rational& c) {
-  if (CGAL::is_zero(a)) {
-    if (CGAL::is_zero(b)) return {};
-    return {Root(-c / (2 * b))};
-  }
-  const Rational discriminant = b * b - a * c;
-  if (CGAL::is_negative(discriminant)) return {};
-  const Rational centre = -b / a;
-  if (CGAL::is_zero(discriminant)) return {Root(centre)};
-  return {Root(centre, -1 / a, discriminant), Root(centre, 1 / a, discriminant)};
-}
-
 }  // namespace
 
 Answer intersect(const Plane&, const Transform& transform, const Ray& ray) {
@@ -129,11 +115,10 @@ Answer intersect(const Cone&, const Transform& transform, const Ray& ray) {
     if (CGAL::is_zero(q[0]) && CGAL::is_zero(q[1]) && CGAL::is_zero(w)) return axis(2, 1);
     return Roots{2 * q[0], 2 * q[1], w};
   };
-  if (!(CGAL::is_zero(a) && CGAL::is_zero(b) && CGAL::is_zero(c))) {  // else the line is a generator
-    for (const Root& t : quadratic_roots(a, b, c)) {
-      const Roots q = object_point(p, t);
-      if (within_one(q[2])) crossings.push_back({t, side_normal(q)});
-    }
+  // A generator of the cone (a = b = c = 0) gives no roots: it lies in the surface.
+  for (const Root& t : quadratic_roots(a, b, c)) {
+    const Roots q = object_point(p, t);
+    if (within_one(q[2])) crossings.push_back({t, side_normal(q)});
   }
   add_cap(p, Rational(-1), -1, crossings);
   const OtherNormals rim = [side_normal](const Roots& q) {

@@ -16,15 +16,8 @@ Answer intersect(const Sphere&, const Transform& transform, const Ray& ray) {
   const Rational c = origin_squared - 1;
   const Rational discriminant = b * b - a * c;
 
-  std::vector<Crossing> crossings;
-  if (!CGAL::is_negative(discriminant)) {
-    // Roots (−b ∓ √D)/a, a > 0; the normal at p is p itself.
-    const Rational centre = -b / a;
-    for (const int sign : {-1, 1}) {
-      const Root t = CGAL::is_zero(discriminant) ? Root(centre) : Root(centre, sign / a, discriminant);
-      crossings.push_back({t, object_point(p, t)});
-    }
-  }
+  std::vector<Crossing> crossings;  // the sphere's normal at a point p is p itself
+  for (const Root& t : quadratic_roots(a, b, c)) crossings.push_back({t, object_point(p, t)});
   Answer answer = resolve(p, std::move(crossings));
   answer.tangency_margin = to_double(discriminant / (a * (1 + origin_squared)));
   if (!CGAL::is_negative(discriminant)) answer.sqrt_discriminant = std::sqrt(to_double(discriminant));

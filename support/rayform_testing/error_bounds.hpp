@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "rayform/numeric.hpp"
 #include "rayform/transform.hpp"
@@ -53,6 +54,22 @@ inline std::pair<double, double> object_ray_errors(const Transform& m, const Eig
                                                    const Eigen::Vector3d& direction) {
   return {k_root3 * object_space_error(m, Eigen::Vector4d(origin.x(), origin.y(), origin.z(), 1)),
           k_root3 * object_space_error(m, Eigen::Vector4d(direction.x(), direction.y(), direction.z(), 0))};
+}
+
+/// Bound on |M·p' − x|₂ where p' = fl(o' + t·v') is the kernel's object point and x = fl(o + t·v)
+/// its world point at the same t: o', v' are within δo, δv of the exact object ray and A·X = I
+/// for the exact inverse X, so M·p' − (o + t·v) = A·(δo + t·δv + ε_p), ε_p the FMA rounding
+/// u|p'|. Mapping back rounds by gamma(3)·(|A||p'| + |c|), the world point by u|x|;
+/// ‖A‖₂ ≤ √3‖A‖∞. Doubled for second-order terms.
+inline double world_gap(const Transform& m, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                        double t, const Eigen::Vector3d& p, const Eigen::Vector3d& x) {
+  const auto [d_o, d_v] = object_ray_errors(m, origin, direction);
+  const Eigen::Matrix4d& f = m.world_from_object();
+  const double norm_a = k_root3 * infinity_norm(f.topLeftCorner<3, 3>());
+  const double u = unit_roundoff<double>;
+  t = std::abs(t);
+  return 2 * (norm_a * (d_o + t * d_v + u * p.norm()) + gamma(3) * (norm_a * p.norm() + f.topRightCorner<3, 1>().norm()) +
+              u * x.norm());
 }
 
 /// κ∞ of the linear part of M, from M and the kernel's M⁻¹.

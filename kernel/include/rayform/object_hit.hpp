@@ -25,29 +25,25 @@ Vector3<T> at(const BasicRay<T>& ray, T t) {
           fast_mul_add(t, ray.direction.z(), ray.origin.z())};
 }
 
-}  // namespace rayform
-
-namespace rayform {
-
 /// Whether t lies in the open interval (t_min, t_max) of `ray`; false for NaN.
 template <class T>
 RAYFORM_INLINE bool in_interval(const BasicRay<T>& ray, T t) {
   return t > ray.t_min && t < ray.t_max;
 }
 
-/// The nearest of several candidate hits of one ray (the faces, caps or triangles of a shape):
-/// a candidate replaces the kept one only when strictly nearer, so among exactly equal t the
-/// first offered wins (an edge of a box reports the face tested first).
+/// The nearest of several candidate hits of one ray (the faces, caps or triangles of a shape).
+/// A caller asks `accepts(t)` before it computes a candidate's point, and `keep`s it only then:
+/// a candidate counts only when strictly nearer than the kept one, so among exactly equal t
+/// the first one kept wins (a rim reports the part tested first).
 template <class T>
 struct NearestHit {
   std::optional<ObjectHit<T>> hit;
 
-  /// The interval a new candidate must fall in to matter: (t_min, min(t_max, kept t)).
-  T limit(const BasicRay<T>& ray) const { return hit ? hit->t : ray.t_max; }
+  /// Whether t lies in (t_min, t_max) and is nearer than the hit kept so far; false for NaN.
+  bool accepts(const BasicRay<T>& ray, T t) const { return t > ray.t_min && t < (hit ? hit->t : ray.t_max); }
 
-  void offer(const BasicRay<T>& ray, T t, const Vector3<T>& point, const Vector3<T>& normal) {
-    if (t > ray.t_min && t < limit(ray)) hit = ObjectHit<T>{t, point, normal};
-  }
+  /// Keeps a candidate that `accepts` said yes to.
+  void keep(T t, const Vector3<T>& point, const Vector3<T>& normal) { hit = ObjectHit<T>{t, point, normal}; }
 };
 
 }  // namespace rayform

@@ -36,18 +36,18 @@ struct Cone {
       const T c = o.x() * o.x() + o.y() * o.y() - ow * ow;
       const auto roots = quadratic_roots(a, b, c, discriminant);
       for (const T t : {roots.near, roots.far}) {
-        if (!(t > ray.t_min && t < nearest.limit(ray))) continue;
+        if (!nearest.accepts(ray, t)) continue;
         const Vector3<T> p = at(ray, t);
         if (p.z() >= T(-1) && p.z() <= T(1)) {  // the lower nappe, w in [0, 1]
-          nearest.offer(ray, t, p, side_normal(p));
+          nearest.keep(t, p, side_normal(p));
           break;
         }
       }
     }
     const T t = plane_crossing(ray, T(-1));
-    if (t > ray.t_min && t < nearest.limit(ray)) {
+    if (nearest.accepts(ray, t)) {
       const Vector3<T> p = point_on_plane(ray, t, T(-1));
-      if (in_unit_disk(p)) nearest.offer(ray, t, p, Vector3<T>(T(0), T(0), T(-1)));
+      if (in_unit_disk(p)) nearest.keep(t, p, Vector3<T>(T(0), T(0), T(-1)));
     }
     return nearest.hit;
   }

@@ -29,19 +29,19 @@ struct Cylinder {
       const T c = o.x() * o.x() + o.y() * o.y() - T(1);
       const auto roots = quadratic_roots(a, b, c, discriminant);
       for (const T t : {roots.near, roots.far}) {
-        if (!(t > ray.t_min && t < nearest.limit(ray))) continue;
+        if (!nearest.accepts(ray, t)) continue;
         const Vector3<T> p = at(ray, t);
         if (std::abs(p.z()) <= T(1)) {
-          nearest.offer(ray, t, p, Vector3<T>(p.x(), p.y(), T(0)));
+          nearest.keep(t, p, Vector3<T>(p.x(), p.y(), T(0)));
           break;  // the near root, if it counts, is nearer than the far one
         }
       }
     }
     for (const T height : {T(-1), T(1)}) {
       const T t = plane_crossing(ray, height);
-      if (!(t > ray.t_min && t < nearest.limit(ray))) continue;
+      if (!nearest.accepts(ray, t)) continue;
       const Vector3<T> p = point_on_plane(ray, t, height);
-      if (in_unit_disk(p)) nearest.offer(ray, t, p, Vector3<T>(T(0), T(0), height));
+      if (in_unit_disk(p)) nearest.keep(t, p, Vector3<T>(T(0), T(0), height));
     }
     return nearest.hit;
   }

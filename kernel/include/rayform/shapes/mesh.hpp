@@ -77,8 +77,8 @@ class Mesh {
     for (std::size_t f = 0; f < data_->faces.size(); ++f) {
       const Face& face = data_->faces[f];
       const auto crossing = cross_triangle(sheared, v[face[0]], v[face[1]], v[face[2]]);
-      if (crossing && crossing->t > ray.t_min && crossing->t < nearest.limit(ray)) {
-        nearest.offer(ray, crossing->t, at(ray, crossing->t), data_->normals[f]);
+      if (crossing && nearest.accepts(ray, crossing->t)) {
+        nearest.keep(crossing->t, at(ray, crossing->t), data_->normals[f]);
       }
     }
     return nearest.hit;
