@@ -36,5 +36,8 @@ if(TARGET rayform_reference)
            COMMAND ${CMAKE_COMMAND} -DRAYFORM=$<TARGET_FILE:rayform> -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/report_files.cmake)
   set_tests_properties(rayform_report_files PROPERTIES LABELS unit)
+  add_test(NAME rayform_bench_json
+           COMMAND ${CMAKE_COMMAND} -DRAYFORM=$<TARGET_FILE:rayform> -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_json.cmake)
+  set_tests_properties(rayform_bench_json PROPERTIES LABELS unit)
   target_link_libraries(test_reference PRIVATE rayform_cases rayform_testing)
 endif()

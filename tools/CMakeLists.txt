@@ -9,9 +9,9 @@ target_link_libraries(rayform_cases
   PUBLIC rayform::kernel nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt rayform_build_settings)
 if(TARGET rayform_reference)
-  find_package(Threads REQUIRED)
-  target_sources(rayform_cases PRIVATE check.cpp report.cpp)
-  target_link_libraries(rayform_cases PRIVATE Threads::Threads)
+  find_package(TBB REQUIRED)
+  target_sources(rayform_cases PRIVATE bench.cpp check.cpp parallel.cpp report.cpp)
+  target_link_libraries(rayform_cases PRIVATE TBB::tbb)
   target_link_libraries(rayform_cases PUBLIC rayform::reference)
   target_compile_definitions(rayform_cases PUBLIC RAYFORM_HAVE_REFERENCE)
 endif()

@@ -4,12 +4,14 @@
 #include <iostream>
 
 #include "cases.hpp"
+#include "bench.hpp"
 #include "example.hpp"
 #include "report.hpp"
 #include "suites.hpp"
 #include "variants.hpp"
 #ifdef RAYFORM_HAVE_REFERENCE
 #include "check.hpp"
+
 #endif
 
 namespace {
@@ -72,6 +74,19 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   report->add_option("--seed", report_options.seed, "random seed (default 1)");
   report->add_option("--out", report_options.out, "output directory (default report)");
+  auto* bench = app.add_subcommand(
+      "bench", "Time every variant per primitive, query and transform kind (median ns per ray, "
+               "interleaved rounds), with its error on the same rays beside it");
+  rayform::cases::BenchOptions bench_options;
+  std::vector<std::string> bench_primitives = rayform::cases::shape_names();
+  bench_primitives.insert(bench_primitives.begin(), "all");
+  bench->add_option("--primitive", bench_options.primitive, "one primitive, or all (default)")
+      ->check(CLI::IsMember(bench_primitives));
+  bench->add_option("--seconds", bench_options.seconds, "timing budget per primitive (default 1)")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--rays", bench_options.rays, "rays per primitive and transform kind (default 1024)")
+      ->check(CLI::PositiveNumber);
+  bench->add_flag("--json", bench_options.json, "print {\"results\":[...]} instead of a table");
 #endif
 
   try {
@@ -94,6 +109,10 @@ int main(int argc, char** argv) {
     return 0;
   }
 #ifdef RAYFORM_HAVE_REFERENCE
+  if (app.got_subcommand("bench")) {
+    rayform::cases::run_bench(bench_options, std::cout);
+    return 0;
+  }
   if (app.got_subcommand("report")) {
     const auto families = rayform::cases::suite_names();
     if (report_suite == "all") {

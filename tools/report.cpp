@@ -1,13 +1,10 @@
 // The error report: reference answers in parallel, each variant compared and timed per group.
 #include "report.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
-#include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -15,9 +12,9 @@
 #include <iostream>
 #include <map>
 #include <sstream>
-#include <thread>
 
 #include "check.hpp"
+#include "parallel.hpp"
 #include "suites.hpp"
 #include "variants.hpp"
 
@@ -41,43 +38,17 @@ struct Group {
   std::vector<reference::Answer> exact;
 };
 
-void progress(std::size_t done, std::size_t total) {
-  if (!isatty(STDERR_FILENO)) return;
-  const int width = 40;
-  const int filled = static_cast<int>(width * done / std::max<std::size_t>(total, 1));
-  fmt::print(stderr, "\r[{}{}] {}/{} cases", std::string(static_cast<std::size_t>(filled), '#'),
-             std::string(static_cast<std::size_t>(width - filled), ' '), done, total);
-  if (done == total) fmt::print(stderr, "\n");
-}
-
-/// Reference answers on both cores: the reference dominates the report's cost.
+/// Reference answers for every group, all groups in one parallel run.
 void solve_exact(std::vector<Group>& groups) {
-  std::vector<std::pair<std::size_t, std::size_t>> work;
-  for (std::size_t g = 0; g < groups.size(); ++g) {
-    groups[g].exact.resize(groups[g].cases.size());
-    for (std::size_t i = 0; i < groups[g].cases.size(); ++i) work.emplace_back(g, i);
+  std::vector<const Case*> all;
+  for (const Group& g : groups) {
+    for (const Case& c : g.cases) all.push_back(&c);
   }
-  std::atomic<std::size_t> next{0}, done{0};
-  const auto worker = [&] {
-    for (std::size_t k; !g_interrupted && (k = next++) < work.size();) {
-      const auto [g, i] = work[k];
-      groups[g].exact[i] = exact_answer(groups[g].cases[i]);
-      ++done;
-    }
-  };
-  const unsigned threads = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-  std::thread reporter([&] {
-    while (done < work.size() && !g_interrupted) {
-      progress(done, work.size());
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
-  });
-  worker();
-  for (auto& t : pool) t.join();
-  reporter.join();
-  if (!g_interrupted) progress(work.size(), work.size());
+  std::vector<reference::Answer> answers = exact_answers(all, g_interrupted);
+  std::size_t k = 0;
+  for (Group& g : groups) {
+    for (std::size_t i = 0; i < g.cases.size(); ++i) g.exact.push_back(std::move(answers[k++]));
+  }
 }
 
 /// Median over repetitions of the time to evaluate every case of the group once.

@@ -23,28 +23,19 @@ std::optional<Hit> seed(const Case& c) {
       c.shape);
 }
 
-/// The fast algorithm in single precision throughout: the matrices, the object-space ray,
-/// the primitive and the normal in float; only the result is widened to double.
 std::optional<Hit> single_precision(const Case& c) {
-  if (std::holds_alternative<Mesh>(c.shape)) throw CaseError("the float variant has no mesh intersector");
-  const Eigen::Matrix4f inverse = c.transform.object_from_world().cast<float>();
-  const Eigen::Vector3f origin = c.ray.origin.cast<float>(), direction = c.ray.direction.cast<float>();
-  const BasicRay<float> object{inverse.topLeftCorner<3, 3>() * origin + inverse.topRightCorner<3, 1>(),
-                               inverse.topLeftCorner<3, 3>() * direction, static_cast<float>(c.ray.t_min),
-                               static_cast<float>(c.ray.t_max)};
-  const auto found = std::visit(
-      [&](const auto& shape) -> std::optional<ObjectHit<float>> {
+  return std::visit(
+      [&](const auto& shape) -> std::optional<Hit> {
         if constexpr (std::is_same_v<std::decay_t<decltype(shape)>, Mesh>) {
-          return std::nullopt;
+          throw CaseError("the float variant has no mesh intersector");
         } else {
-          return shape.intersect(object);
+          const auto hit = baseline::intersect_float(baseline::FloatInstance{shape, c.transform}, c.ray);
+          if (!hit) return std::nullopt;
+          return Hit{hit->t, hit->point.template cast<double>(), hit->normal.template cast<double>(),
+                     hit->object_point.template cast<double>()};
         }
       },
       c.shape);
-  if (!found) return std::nullopt;
-  const Eigen::Vector3f normal = (inverse.topLeftCorner<3, 3>().transpose() * found->normal).normalized();
-  const Eigen::Vector3f point = origin + found->t * direction;
-  return Hit{found->t, point.cast<double>(), normal.cast<double>(), found->point.cast<double>()};
 }
 
 std::optional<Hit> textbook(const Case& c) {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "rayform/instance.hpp"
 #include "rayform/shapes/sphere.hpp"
@@ -60,6 +61,44 @@ std::optional<Hit> intersect_seed(const Instance<Shape>& instance, const Ray& ra
   const Transform::Matrix& forward = instance.world_from_object.world_from_object();
   const Eigen::Vector3d normal = (forward.topLeftCorner<3, 3>() * found->normal).normalized();
   return Hit{found->t, at(ray, found->t), normal, found->point};
+}
+
+/// BASELINE: the fast algorithm in single precision throughout — the inverse matrix, the
+/// object-space ray, the primitive and the normal in float, as a float ray tracer would run
+/// it. Kept to measure what double buys. Not for meshes (their intersector is double only).
+template <class Shape>
+struct FloatInstance {
+  Shape shape;
+  Eigen::Matrix4f object_from_world;
+
+  FloatInstance(Shape s, const Transform& m) : shape(std::move(s)), object_from_world(m.object_from_world().cast<float>()) {}
+
+  BasicRay<float> object_ray(const Ray& ray) const {
+    const Eigen::Vector3f origin = ray.origin.cast<float>(), direction = ray.direction.cast<float>();
+    return {object_from_world.topLeftCorner<3, 3>() * origin + object_from_world.topRightCorner<3, 1>(),
+            object_from_world.topLeftCorner<3, 3>() * direction, static_cast<float>(ray.t_min),
+            static_cast<float>(ray.t_max)};
+  }
+};
+template <class Shape>
+FloatInstance(Shape, Transform) -> FloatInstance<Shape>;
+
+/// BASELINE: closest hit in single precision; the normal through the float inverse transpose.
+template <class Shape>
+std::optional<BasicHit<float>> intersect_float(const FloatInstance<Shape>& instance, const Ray& ray) {
+  const BasicRay<float> object = instance.object_ray(ray);
+  const std::optional<ObjectHit<float>> found = instance.shape.intersect(object);
+  if (!found) return std::nullopt;
+  const Eigen::Vector3f origin = ray.origin.cast<float>(), direction = ray.direction.cast<float>();
+  const Eigen::Vector3f normal =
+      (instance.object_from_world.template topLeftCorner<3, 3>().transpose() * found->normal).normalized();
+  return BasicHit<float>{found->t, origin + found->t * direction, normal, found->point};
+}
+
+/// BASELINE: any hit in single precision.
+template <class Shape>
+bool occluded_float(const FloatInstance<Shape>& instance, const Ray& ray) {
+  return instance.shape.occluded(instance.object_ray(ray));
 }
 
 }  // namespace rayform::baseline

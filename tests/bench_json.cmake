@@ -1,0 +1,37 @@
+# `rayform bench --json` prints one row per variant, query and transform kind with the keys
+# issue 7 names, and its errors come from the reference on the same rays.
+execute_process(COMMAND "${RAYFORM}" bench --primitive box --seconds 0.01 --rays 64 --json
+                OUTPUT_VARIABLE json RESULT_VARIABLE status)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "rayform bench exited with ${status}")
+endif()
+string(JSON rows LENGTH "${json}" results)
+# The box has fast (intersect, occluded), seed (intersect) and float (intersect, occluded):
+# 5 tasks for each of the 5 transform kinds.
+if(NOT rows EQUAL 25)
+  message(FATAL_ERROR "expected 25 rows, got ${rows}")
+endif()
+math(EXPR last "${rows} - 1")
+set(kinds "")
+foreach(i RANGE ${last})
+  foreach(key primitive variant query transform ns_per_ray hit_miss_wrong)
+    string(JSON value GET "${json}" results ${i} ${key})
+  endforeach()
+  string(JSON query GET "${json}" results ${i} query)
+  if(query STREQUAL "intersect")
+    string(JSON p99 GET "${json}" results ${i} t_ulp_p99)
+  endif()
+  string(JSON kind GET "${json}" results ${i} transform)
+  list(APPEND kinds ${kind})
+  # Half the rays hit and half miss with a margin of 0.1: no double variant may get one wrong.
+  string(JSON variant GET "${json}" results ${i} variant)
+  string(JSON wrong GET "${json}" results ${i} hit_miss_wrong)
+  if(NOT variant STREQUAL "float" AND NOT wrong EQUAL 0)
+    message(FATAL_ERROR "row ${i} (${variant}) has ${wrong} hit/miss errors on benign rays")
+  endif()
+endforeach()
+list(REMOVE_DUPLICATES kinds)
+list(LENGTH kinds kind_count)
+if(NOT kind_count EQUAL 5)
+  message(FATAL_ERROR "expected rows for 5 transform kinds, got ${kinds}")
+endif()

@@ -1,0 +1,254 @@
+// The benchmark: typed kernel loops timed in interleaved rounds, errors from the reference.
+#include "bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+#include <functional>
+#include <ostream>
+#include <random>
+#include <stdexcept>
+
+#include "parallel.hpp"
+#include "rayform/baselines.hpp"
+#include "suites.hpp"
+#include "variants.hpp"
+
+namespace rayform::cases {
+namespace {
+
+constexpr TransformKind k_kinds[] = {TransformKind::identity, TransformKind::translation, TransformKind::rigid,
+                                     TransformKind::similarity, TransformKind::affine};
+
+/// A transform of exactly the given kind, with the benign family's parameter ranges.
+Transform transform_of_kind(TransformKind kind, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(-1, 1), angle(-3.14159, 3.14159), log_scale(std::log(0.1), std::log(10.0));
+  const Transform move = Transform::translate(10 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)));
+  const Transform turn = Transform::rotate_z(angle(rng)) * Transform::rotate_y(angle(rng)) * Transform::rotate_x(angle(rng));
+  const double s = std::exp(log_scale(rng));
+  const Eigen::Vector3d scales(std::exp(log_scale(rng)), std::exp(log_scale(rng)), std::exp(log_scale(rng)));
+  switch (kind) {
+    case TransformKind::identity: return Transform();
+    case TransformKind::translation: return move;
+    case TransformKind::rigid: return move * turn;
+    case TransformKind::similarity: return move * turn * Transform::scale({s, s, s});
+    case TransformKind::affine: return move * turn * Transform::scale(scales);
+  }
+  return Transform();
+}
+
+/// The rays of one primitive and kind: the benign family's object-space rays (half hit, half
+/// miss by construction) taken to the world by transforms of that kind.
+std::vector<Case> bench_cases(const std::string& primitive, TransformKind kind, std::size_t count, std::mt19937_64& rng) {
+  const AnyShape shape = primitive == "mesh" ? AnyShape(octahedron()) : [&] {
+    for (const AnyShape& s : {AnyShape(Sphere{}), AnyShape(Plane{}), AnyShape(Disk{}), AnyShape(Box{}),
+                              AnyShape(Cylinder{}), AnyShape(Cone{})}) {
+      if (shape_name(s) == primitive) return s;
+    }
+    throw std::invalid_argument("unknown primitive \"" + primitive + "\"");
+  }();
+  std::vector<Case> cases;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Transform m = transform_of_kind(kind, rng);
+    if (m.kind() != kind) throw std::logic_error("bench: transform of the wrong kind");
+    const ObjectRay r = benign_object_ray(primitive, i % 2 == 0, rng);
+    const Eigen::Matrix4d& f = m.world_from_object();
+    cases.push_back({nlohmann::json(i), shape, m,
+                     Ray{f.topLeftCorner<3, 3>() * r.origin + f.topRightCorner<3, 1>(), f.topLeftCorner<3, 3>() * r.direction}});
+  }
+  return cases;
+}
+
+/// A timed loop over every ray of a group; returns a value that depends on every answer, so
+/// nothing the query computes can be optimised away.
+struct Task {
+  std::string variant, query;
+  std::function<double()> run;
+};
+
+template <class Shape>
+std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
+  auto instances = std::make_shared<std::vector<Instance<Shape>>>();
+  auto rays = std::make_shared<std::vector<Ray>>();
+  for (const Case& c : cases) {
+    instances->push_back({shape, c.transform});
+    rays->push_back(c.ray);
+  }
+  const auto sum_hits = [](const auto& hit) { return hit ? hit->t + hit->normal.x() : 0.0; };
+  std::vector<Task> out;
+  out.push_back({"fast", "intersect", [=] {
+                   double sink = 0;
+                   for (std::size_t i = 0; i < rays->size(); ++i) sink += sum_hits(intersect((*instances)[i], (*rays)[i]));
+                   return sink;
+                 }});
+  out.push_back({"fast", "occluded", [=] {
+                   double sink = 0;
+                   for (std::size_t i = 0; i < rays->size(); ++i) sink += occluded((*instances)[i], (*rays)[i]);
+                   return sink;
+                 }});
+  out.push_back({"seed", "intersect", [=] {
+                   double sink = 0;
+                   for (std::size_t i = 0; i < rays->size(); ++i) {
+                     sink += sum_hits(baseline::intersect_seed((*instances)[i], (*rays)[i]));
+                   }
+                   return sink;
+                 }});
+  if constexpr (std::is_same_v<Shape, Sphere>) {
+    out.push_back({"textbook", "intersect", [=] {
+                     double sink = 0;
+                     for (std::size_t i = 0; i < rays->size(); ++i) {
+                       sink += sum_hits(baseline::intersect_textbook((*instances)[i], (*rays)[i]));
+                     }
+                     return sink;
+                   }});
+  }
+  if constexpr (!std::is_same_v<Shape, Mesh>) {
+    auto floats = std::make_shared<std::vector<baseline::FloatInstance<Shape>>>();
+    for (const Case& c : cases) floats->emplace_back(shape, c.transform);
+    out.push_back({"float", "intersect", [=] {
+                     double sink = 0;
+                     for (std::size_t i = 0; i < rays->size(); ++i) {
+                       const auto hit = baseline::intersect_float((*floats)[i], (*rays)[i]);
+                       sink += hit ? double(hit->t + hit->normal.x()) : 0.0;
+                     }
+                     return sink;
+                   }});
+    out.push_back({"float", "occluded", [=] {
+                     double sink = 0;
+                     for (std::size_t i = 0; i < rays->size(); ++i) sink += baseline::occluded_float((*floats)[i], (*rays)[i]);
+                     return sink;
+                   }});
+  }
+  return out;
+}
+
+/// One result row: a task's median time and its variant's error on the same rays.
+struct Result {
+  std::string primitive, variant, query, transform;
+  double ns_per_ray = 0;
+  Summary error;  ///< intersect: the full comparison; occluded: hit/miss only
+  std::size_t rounds = 0;
+};
+
+double median(std::vector<double> x) {
+  std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2), x.end());
+  return x[x.size() / 2];
+}
+
+volatile double g_sink = 0;  // keeps every timed loop's answers alive
+
+/// Times every task of a primitive in interleaved rounds (a fresh random order each round, so
+/// drifts of a shared machine fall on all tasks alike) and returns the median ns per ray.
+std::vector<double> time_tasks(const std::vector<std::pair<std::size_t, Task>>& all, std::size_t rays, double seconds,
+                               std::size_t& rounds, std::mt19937_64& rng) {
+  const auto once = [&](const Task& t) {
+    const auto start = std::chrono::steady_clock::now();
+    g_sink = g_sink + t.run();
+    return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count() /
+           static_cast<double>(rays);
+  };
+  double round_ns = 0;
+  for (const auto& entry : all) round_ns += once(entry.second) * static_cast<double>(rays);  // warm-up and calibration
+  rounds = std::clamp<std::size_t>(static_cast<std::size_t>(seconds * 1e9 / std::max(round_ns, 1.0)), 5, 100000);
+  std::vector<std::vector<double>> samples(all.size());
+  std::vector<std::size_t> order(all.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  for (std::size_t r = 0; r < rounds; ++r) {
+    std::shuffle(order.begin(), order.end(), rng);
+    for (const std::size_t k : order) samples[k].push_back(once(all[k].second));
+  }
+  std::vector<double> medians;
+  for (auto& s : samples) medians.push_back(median(s));
+  return medians;
+}
+
+std::vector<Result> bench_primitive(const std::string& primitive, const BenchOptions& options, std::mt19937_64& rng) {
+  std::vector<std::vector<Case>> groups;
+  std::vector<const Case*> all_cases;
+  for (const TransformKind kind : k_kinds) groups.push_back(bench_cases(primitive, kind, options.rays, rng));
+  for (const auto& g : groups) {
+    for (const Case& c : g) all_cases.push_back(&c);
+  }
+  const std::atomic<bool> never{false};
+  const std::vector<reference::Answer> exact = exact_answers(all_cases, never);
+
+  std::vector<std::pair<std::size_t, Task>> all;  // (group, task)
+  std::vector<Result> results;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const auto group_tasks = std::visit([&](const auto& shape) { return tasks(shape, groups[g]); }, groups[g].front().shape);
+    for (const Task& t : group_tasks) {
+      Result r{primitive, t.variant, t.query, to_string(k_kinds[g]), 0, {}, 0};
+      const Evaluator evaluate = evaluator(t.variant);
+      for (std::size_t i = 0; i < groups[g].size(); ++i) {
+        const reference::Answer& answer = exact[g * options.rays + i];
+        const std::optional<Hit> hit = evaluate(groups[g][i]);
+        if (t.query == "intersect") {
+          r.error.add(compare(hit, answer));
+        } else {
+          r.error.add({hit.has_value() != answer.hit.has_value(), false, std::nullopt, std::nullopt});
+        }
+      }
+      results.push_back(std::move(r));
+      all.emplace_back(g, t);
+    }
+  }
+  std::size_t rounds = 0;
+  const std::vector<double> medians = time_tasks(all, options.rays, options.seconds, rounds, rng);
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    results[k].ns_per_ray = medians[k];
+    results[k].rounds = rounds;
+  }
+  return results;
+}
+
+}  // namespace
+
+void run_bench(const BenchOptions& options, std::ostream& out) {
+  std::vector<std::string> primitives;
+  if (options.primitive == "all") {
+    primitives = shape_names();
+  } else {
+    const auto& names = shape_names();
+    if (std::find(names.begin(), names.end(), options.primitive) == names.end()) {
+      throw std::invalid_argument("unknown primitive \"" + options.primitive + "\"");
+    }
+    primitives = {options.primitive};
+  }
+  std::mt19937_64 rng(options.seed);
+  std::vector<Result> results;
+  for (const std::string& p : primitives) {
+    for (Result& r : bench_primitive(p, options, rng)) results.push_back(std::move(r));
+  }
+  if (options.json) {
+    nlohmann::ordered_json json;
+    json["rays"] = options.rays;
+    json["results"] = nlohmann::ordered_json::array();
+    for (const Result& r : results) {
+      nlohmann::ordered_json row{{"primitive", r.primitive}, {"variant", r.variant}, {"query", r.query},
+                                 {"transform", r.transform}, {"ns_per_ray", r.ns_per_ray},
+                                 {"hit_miss_wrong", r.error.hit_miss_wrong}, {"rounds", r.rounds}};
+      if (r.query == "intersect") {
+        row["wrong_root"] = r.error.wrong_root;
+        row["t_ulp_median"] = r.error.t_ulp_quantile(0.5);
+        row["t_ulp_p99"] = r.error.t_ulp_quantile(0.99);
+        row["normal_rad_max"] = r.error.normal_radians_max;
+      }
+      json["results"].push_back(std::move(row));
+    }
+    out << json.dump(2) << '\n';
+    return;
+  }
+  fmt::print(out, "{} rays per primitive and transform kind (half hit, half miss); median ns per ray over "
+                  "interleaved rounds, one core; errors against the exact reference on the same rays\n\n",
+             options.rays);
+  fmt::print(out, "{:<10}{:<12}{:<10}{:<10}{:>9}{:>9}{:>15}{:>8}\n", "primitive", "transform", "variant", "query",
+             "ns/ray", "hit/miss", "t ulp p99", "rounds");
+  for (const Result& r : results) {
+    fmt::print(out, "{:<10}{:<12}{:<10}{:<10}{:>9.1f}{:>9}{:>15}{:>8}\n", r.primitive, r.transform, r.variant, r.query,
+               r.ns_per_ray, r.error.hit_miss_wrong,
+               r.query == "intersect" ? fmt::format("{}", r.error.t_ulp_quantile(0.99)) : std::string("-"), r.rounds);
+  }
+}
+
+}  // namespace rayform::cases

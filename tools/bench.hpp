@@ -1,0 +1,23 @@
+// `rayform bench`: run time per ray of every variant, query and transform kind, with the error of
+// that variant on the same rays beside it.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+
+namespace rayform::cases {
+
+struct BenchOptions {
+  std::string primitive = "all";  ///< one primitive's name, or all of them
+  double seconds = 1;             ///< timing budget per primitive (at least 5 rounds are run)
+  bool json = false;              ///< print {"results":[...]} instead of a table
+  std::size_t rays = 1024;        ///< rays per primitive and transform kind
+  std::uint64_t seed = 1;
+};
+
+/// Runs the benchmark and prints it to `out`. Throws std::invalid_argument for an unknown
+/// primitive.
+void run_bench(const BenchOptions& options, std::ostream& out);
+
+}  // namespace rayform::cases
