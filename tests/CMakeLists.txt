@@ -32,6 +32,8 @@ endif()
 
 if(TARGET rayform_reference)
   rayform_add_test(test_reference test_reference.cpp)
+  rayform_add_test(test_accurate test_accurate.cpp)
+  target_link_libraries(test_accurate PRIVATE rayform_cases rayform_testing)
   add_test(NAME rayform_report_files
            COMMAND ${CMAKE_COMMAND} -DRAYFORM=$<TARGET_FILE:rayform> -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/report_files.cmake)

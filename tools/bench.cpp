@@ -87,6 +87,13 @@ std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
                    for (std::size_t i = 0; i < rays->size(); ++i) sink += occluded((*instances)[i], (*rays)[i]);
                    return sink;
                  }});
+  out.push_back({"accurate", "intersect", [=] {
+                   double sink = 0;
+                   for (std::size_t i = 0; i < rays->size(); ++i) {
+                     sink += sum_hits(intersect_accurate((*instances)[i], (*rays)[i]));
+                   }
+                   return sink;
+                 }});
   out.push_back({"seed", "intersect", [=] {
                    double sink = 0;
                    for (std::size_t i = 0; i < rays->size(); ++i) {

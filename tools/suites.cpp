@@ -128,6 +128,35 @@ ObjectRay grazing_object_ray(const std::string& shape, Rng& rng) {
 
 namespace {
 
+/// An object-space ray along a direction with one or two components exactly ±0, on a dyadic
+/// grid so that quarter turns, power-of-two scales and dyadic centres keep it exact. Hits
+/// pass through a point at least 0.09 deep inside (an interior point rounded to 1/64); misses
+/// keep a zeroed coordinate at 2 to 3 from the centre, outside the circumscribed ball, or for
+/// the plane run parallel to it.
+ObjectRay axis_object_ray(const std::string& shape, bool hit, Rng& rng) {
+  const auto sign = [&] { return uniform(rng, 0, 1) < 0.5 ? -1.0 : 1.0; };
+  const auto zero = [&] { return uniform(rng, 0, 1) < 0.5 ? 0.0 : -0.0; };
+  Eigen::Vector3d d(zero(), zero(), zero());
+  const int along = std::uniform_int_distribution<int>(0, 2)(rng);
+  const bool flat = shape == "plane" || shape == "disk";
+  // Hits on the plane or disk need a z component; misses of the plane must have none.
+  const int main_axis = flat ? (hit ? 2 : along % 2) : along;
+  d[main_axis] = sign() * std::uniform_int_distribution<int>(1, 4)(rng);
+  const int second = (main_axis + 1 + std::uniform_int_distribution<int>(0, 1)(rng)) % 3;
+  if (uniform(rng, 0, 1) < 0.5 && !(flat && !hit && second == 2)) d[second] = sign() * std::uniform_int_distribution<int>(1, 4)(rng);
+  const auto grid = [](const Eigen::Vector3d& x) { return Eigen::Vector3d((x * 64).array().round() / 64); };
+  if (hit) {
+    const Eigen::Vector3d target = grid(interior_point(shape, rng));
+    return {target - std::uniform_int_distribution<int>(3, 30)(rng) * d, d};
+  }
+  Eigen::Vector3d origin = grid(Eigen::Vector3d(uniform(rng, -3, 3), uniform(rng, -3, 3), uniform(rng, -3, 3)));
+  int zeroed = 0;
+  while (d[zeroed] != 0) ++zeroed;  // a line with the coordinate x_zeroed constant
+  if (flat) zeroed = 2;
+  origin[zeroed] = sign() * (2 + std::uniform_int_distribution<int>(0, 64)(rng) / 64.0);
+  return {origin, d};
+}
+
 /// A transform as a list of steps, M = Tr·Rz·Ry·Rx·Sc.
 nlohmann::json seed_order_steps(const Eigen::Vector3d& scale, const Eigen::Vector3d& degrees, const Eigen::Vector3d& centre) {
   return {{{"scale", array(scale)}}, {{"rotate_x", degrees.x()}}, {{"rotate_y", degrees.y()}},
@@ -167,18 +196,13 @@ nlohmann::ordered_json family_case(const std::string& family, const std::string&
     r = {boundary_point(shape, rng), Eigen::Vector3d(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1) + 1e-3)};
     t_min = i % 2 == 0 ? 0.0 : 1e-6;
   } else if (family == "axis") {
-    // Quarter turns, power-of-two scales, dyadic centres and directions with ±0 components.
+    // Quarter turns, power-of-two scales, dyadic centres; directions with +0 and −0 components.
     for (int k = 0; k < 3; ++k) {
       scale[k] = std::ldexp(1.0, std::uniform_int_distribution<int>(-3, 3)(rng));
       degrees[k] = 90.0 * std::uniform_int_distribution<int>(0, 3)(rng);
       centre[k] = 0.25 * std::uniform_int_distribution<int>(-8, 8)(rng);
     }
-    r = benign_object_ray(shape, i % 2 == 0, rng);
-    const int keep = std::uniform_int_distribution<int>(0, 2)(rng);
-    for (int k = 0; k < 3; ++k) {
-      if (k != keep && uniform(rng, 0, 1) < 0.6) r.direction[k] = uniform(rng, 0, 1) < 0.5 ? 0.0 : -0.0;
-    }
-    r.origin = r.origin.unaryExpr([](double x) { return std::round(x * 4) / 4; });
+    r = axis_object_ray(shape, i % 2 == 0, rng);
   } else if (family == "extreme") {
     // Objects and offsets near 10^±150, where squares of coordinates reach double's limits.
     const double size = std::pow(10.0, (i % 2 == 0 ? 1 : -1) * uniform(rng, 100, 150));

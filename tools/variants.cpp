@@ -17,6 +17,11 @@ std::optional<Hit> fast(const Case& c) {
                     c.shape);
 }
 
+std::optional<Hit> accurate(const Case& c) {
+  return std::visit([&](const auto& shape) { return intersect_accurate(Instance{shape, c.transform}, c.ray); },
+                    c.shape);
+}
+
 std::optional<Hit> seed(const Case& c) {
   return std::visit(
       [&](const auto& shape) { return baseline::intersect_seed(Instance{shape, c.transform}, c.ray); },
@@ -57,7 +62,7 @@ std::optional<Hit> exact(const Case& c) {
 }  // namespace
 
 std::vector<std::string> variant_names() {
-  std::vector<std::string> names{"fast", "float", "textbook", "seed"};
+  std::vector<std::string> names{"fast", "accurate", "float", "textbook", "seed"};
 #ifdef RAYFORM_HAVE_REFERENCE
   names.push_back("exact");
 #endif
@@ -66,6 +71,7 @@ std::vector<std::string> variant_names() {
 
 Evaluator evaluator(const std::string& name) {
   if (name == "fast") return fast;
+  if (name == "accurate") return accurate;
   if (name == "seed") return seed;
   if (name == "float") return single_precision;
   if (name == "textbook") return textbook;

@@ -1,6 +1,7 @@
 // Umbrella header of the rayform kernel: everything a user needs to intersect transformed shapes.
 #pragma once
 
+#include "rayform/accurate.hpp"
 #include "rayform/hit.hpp"
 #include "rayform/instance.hpp"
 #include "rayform/numeric.hpp"

@@ -68,10 +68,15 @@ class Mesh {
   /// (b − a) × (c − a) of each face, unnormalised.
   const std::vector<Eigen::Vector3d>& face_normals() const { return data_->normals; }
 
-  /// The nearest triangle hit in (t_min, t_max), by a linear scan; among triangles hit at
-  /// exactly the same t (a shared edge or vertex) the first face wins.
-  std::optional<ObjectHit<double>> intersect(const Ray& ray) const {
+  /// The nearest triangle hit in (t_min, t_max), by a linear scan, and the face it lies on;
+  /// among triangles hit at exactly the same t (a shared edge or vertex) the first face wins.
+  struct FaceHit {
+    ObjectHit<double> hit;
+    std::size_t face;
+  };
+  std::optional<FaceHit> nearest_face(const Ray& ray) const {
     NearestHit<double> nearest;
+    std::size_t nearest_face = 0;
     const ShearedRay<double> sheared(ray);
     const auto& v = data_->vertices;
     for (std::size_t f = 0; f < data_->faces.size(); ++f) {
@@ -79,9 +84,18 @@ class Mesh {
       const auto crossing = cross_triangle(sheared, v[face[0]], v[face[1]], v[face[2]]);
       if (crossing && nearest.accepts(ray, crossing->t)) {
         nearest.keep(crossing->t, at(ray, crossing->t), data_->normals[f]);
+        nearest_face = f;
       }
     }
-    return nearest.hit;
+    if (!nearest.hit) return std::nullopt;
+    return FaceHit{*nearest.hit, nearest_face};
+  }
+
+  /// The nearest triangle hit in (t_min, t_max) (see nearest_face).
+  std::optional<ObjectHit<double>> intersect(const Ray& ray) const {
+    const auto found = nearest_face(ray);
+    if (!found) return std::nullopt;
+    return found->hit;
   }
 
   /// Whether any triangle is hit in (t_min, t_max); stops at the first.
