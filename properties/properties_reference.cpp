@@ -2,7 +2,9 @@
 #include <catch2/catch.hpp>
 #include <rapidcheck/catch.h>
 
+#include "check.hpp"
 #include "generators.hpp"
+#include "rayform/certified.hpp"
 #include "rayform_testing/fast_bounds.hpp"
 
 using namespace rayform;
@@ -86,5 +88,24 @@ TEST_CASE("Properties, moving the origin back along v by s shifts t by s", "[pro
                            t_bound(c.shape, c.built.transform, moved, exact_moved) +
                            0.5 * (std::nextafter(fast->t + s, INFINITY) - (fast->t + s));
     RC_ASSERT(std::abs(fast_moved->t - (fast->t + s)) <= allowed);
+  });
+}
+
+TEST_CASE("Properties, certified decisions equal the reference's and its enclosure holds", "[properties][reference]") {
+  rc::prop("every primitive, every ray kind, including grazing and boundary rays", [] {
+    const auto c = *shape_case(arbitrary_order_transform());
+    RC_TAG(c.shape_name, to_string(c.kind));
+    std::visit(
+        [&](const auto& shape) {
+          const auto exact = reference::intersect(shape, c.built.transform, c.ray);
+          const CertifiedAnswer answer = intersect_certified(Instance{shape, c.built.transform}, c.ray);
+          RC_ASSERT(answer.hit.has_value() == exact.hit.has_value());
+          if (!exact.hit) return;
+          RC_ASSERT(answer.t_lo <= exact.hit->t_floor);  // t_lo ≤ t exactly
+          RC_ASSERT(answer.t_hi >= exact.hit->t_ceil);   // t_hi ≥ t exactly
+          RC_ASSERT(answer.t_lo <= answer.hit->t && answer.hit->t <= answer.t_hi);
+          RC_ASSERT(!cases::compare(answer.hit, exact).wrong_root);
+        },
+        c.shape);
   });
 }

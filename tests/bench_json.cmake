@@ -6,10 +6,10 @@ if(NOT status EQUAL 0)
   message(FATAL_ERROR "rayform bench exited with ${status}")
 endif()
 string(JSON rows LENGTH "${json}" results)
-# The box has fast (intersect, occluded), accurate and seed (intersect) and float (intersect,
-# occluded): 6 tasks for each of the 5 transform kinds.
-if(NOT rows EQUAL 30)
-  message(FATAL_ERROR "expected 30 rows, got ${rows}")
+# The box has fast (intersect, occluded), accurate, certified and seed (intersect) and float
+# (intersect, occluded): 7 tasks for each of the 5 transform kinds.
+if(NOT rows EQUAL 35)
+  message(FATAL_ERROR "expected 35 rows, got ${rows}")
 endif()
 math(EXPR last "${rows} - 1")
 set(kinds "")

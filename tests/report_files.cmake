@@ -13,10 +13,10 @@ foreach(name report.md report.json errors.dat pareto.dat plots.gp)
 endforeach()
 file(READ "${out}/report.json" json)
 string(JSON rows LENGTH "${json}" variants)
-# 7 primitives × the fast, accurate, float, textbook and seed variants where they apply:
-# textbook is for spheres only and float has no mesh intersector, so 7 + 7 + 6 + 1 + 7 = 28.
-if(NOT rows EQUAL 28)
-  message(FATAL_ERROR "expected 28 rows, got ${rows}")
+# 7 primitives × the fast, accurate, certified, float, textbook and seed variants where they
+# apply: textbook is for spheres only and float has no mesh intersector: 7·4 + 6 + 1 = 35.
+if(NOT rows EQUAL 35)
+  message(FATAL_ERROR "expected 35 rows, got ${rows}")
 endif()
 foreach(key primitive family variant cases hit_miss_wrong wrong_root normal_rad_max ns_per_case)
   string(JSON value GET "${json}" variants 0 ${key})

@@ -6,7 +6,7 @@ find_package(fmt REQUIRED)
 add_library(rayform_cases STATIC cases.cpp variants.cpp example.cpp suites.cpp)
 target_include_directories(rayform_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rayform_cases
-  PUBLIC rayform::kernel nlohmann_json::nlohmann_json
+  PUBLIC rayform::certified nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt rayform_build_settings)
 if(TARGET rayform_reference)
   find_package(TBB REQUIRED)

@@ -12,6 +12,7 @@
 
 #include "parallel.hpp"
 #include "rayform/baselines.hpp"
+#include "rayform/certified.hpp"
 #include "suites.hpp"
 #include "variants.hpp"
 
@@ -91,6 +92,13 @@ std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
                    double sink = 0;
                    for (std::size_t i = 0; i < rays->size(); ++i) {
                      sink += sum_hits(intersect_accurate((*instances)[i], (*rays)[i]));
+                   }
+                   return sink;
+                 }});
+  out.push_back({"certified", "intersect", [=] {
+                   double sink = 0;
+                   for (std::size_t i = 0; i < rays->size(); ++i) {
+                     sink += sum_hits(intersect_certified((*instances)[i], (*rays)[i]).hit);
                    }
                    return sink;
                  }});

@@ -233,7 +233,7 @@ void for_each_case(std::istream& in, const std::function<void(const Case&, long)
   }
 }
 
-long eval_stream(std::istream& in, std::ostream& out, const Evaluator& evaluate) {
+long eval_stream(std::istream& in, std::ostream& out, const LineWriter& write) {
   long refused = 0;
   const auto refuse = [&](const nlohmann::ordered_json& error) {
     ++refused;
@@ -243,13 +243,17 @@ long eval_stream(std::istream& in, std::ostream& out, const Evaluator& evaluate)
       in,
       [&](const Case& c, long line_number) {
         try {
-          out << dump_line(answer_json(c.id, evaluate(c))) << '\n';
+          out << dump_line(write(c)) << '\n';
         } catch (const CaseError& error) {
           refuse({{"id", c.id}, {"line", line_number}, {"error", error.what()}});
         }
       },
       refuse);
   return refused;
+}
+
+long eval_stream(std::istream& in, std::ostream& out, const Evaluator& evaluate) {
+  return eval_stream(in, out, LineWriter([&](const Case& c) { return answer_json(c.id, evaluate(c)); }));
 }
 
 }  // namespace rayform::cases

@@ -67,9 +67,13 @@ std::variant<Case, nlohmann::ordered_json> read_case(const std::string& line, lo
 void for_each_case(std::istream& in, const std::function<void(const Case&, long)>& on_case,
                    const std::function<void(const nlohmann::ordered_json&)>& on_refused);
 
+/// A variant's whole result line for one case (for modes that say more than answer_json).
+using LineWriter = std::function<nlohmann::ordered_json(const Case&)>;
+
 /// Evaluates every non-blank line of `in`, writing one result line per case, in order. A line
 /// that cannot be evaluated gives {"id":..,"line":n,"error":"..."} and the run goes on.
 /// Returns the number of refused lines.
+long eval_stream(std::istream& in, std::ostream& out, const LineWriter& write);
 long eval_stream(std::istream& in, std::ostream& out, const Evaluator& evaluate);
 
 }  // namespace rayform::cases

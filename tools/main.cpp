@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   auto* eval = app.add_subcommand("eval", "Evaluate JSON-lines cases, one result line per case");
   std::string mode = "fast";
   std::string input = "-";
-  eval->add_option("--mode", mode, "fast, accurate, a baseline (float, textbook, seed), or exact (the reference)")
+  eval->add_option("--mode", mode, "fast, accurate, certified, a baseline (float, textbook, seed), or exact (the reference)")
       ->check(CLI::IsMember(rayform::cases::variant_names()));
   eval->add_option("file", input, "JSON-lines file, or - for standard input");
 
@@ -140,6 +140,6 @@ int main(int argc, char** argv) {
     return 0;  // a measurement: disagreements are its result, not a failure
   }
 #endif
-  const long refused = rayform::cases::eval_stream(*in, std::cout, rayform::cases::evaluator(mode));
+  const long refused = rayform::cases::eval_stream(*in, std::cout, rayform::cases::line_writer(mode));
   return refused == 0 ? 0 : 1;
 }

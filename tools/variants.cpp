@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "rayform/baselines.hpp"
+#include "rayform/certified.hpp"
 #ifdef RAYFORM_HAVE_REFERENCE
 #include "rayform/reference/reference.hpp"
 #endif
@@ -21,6 +22,13 @@ std::optional<Hit> accurate(const Case& c) {
   return std::visit([&](const auto& shape) { return intersect_accurate(Instance{shape, c.transform}, c.ray); },
                     c.shape);
 }
+
+CertifiedAnswer certified_answer(const Case& c) {
+  return std::visit([&](const auto& shape) { return intersect_certified(Instance{shape, c.transform}, c.ray); },
+                    c.shape);
+}
+
+std::optional<Hit> certified(const Case& c) { return certified_answer(c).hit; }
 
 std::optional<Hit> seed(const Case& c) {
   return std::visit(
@@ -62,7 +70,7 @@ std::optional<Hit> exact(const Case& c) {
 }  // namespace
 
 std::vector<std::string> variant_names() {
-  std::vector<std::string> names{"fast", "accurate", "float", "textbook", "seed"};
+  std::vector<std::string> names{"fast", "accurate", "certified", "float", "textbook", "seed"};
 #ifdef RAYFORM_HAVE_REFERENCE
   names.push_back("exact");
 #endif
@@ -72,6 +80,7 @@ std::vector<std::string> variant_names() {
 Evaluator evaluator(const std::string& name) {
   if (name == "fast") return fast;
   if (name == "accurate") return accurate;
+  if (name == "certified") return certified;
   if (name == "seed") return seed;
   if (name == "float") return single_precision;
   if (name == "textbook") return textbook;
@@ -79,6 +88,23 @@ Evaluator evaluator(const std::string& name) {
   if (name == "exact") return exact;
 #endif
   throw std::invalid_argument("unknown mode \"" + name + "\"");
+}
+
+LineWriter line_writer(const std::string& name) {
+  if (name != "certified") {
+    const Evaluator evaluate = evaluator(name);
+    return [evaluate](const Case& c) { return answer_json(c.id, evaluate(c)); };
+  }
+  return [](const Case& c) {
+    const CertifiedAnswer answer = certified_answer(c);
+    nlohmann::ordered_json line = answer_json(c.id, answer.hit);
+    if (answer.hit) {
+      line["t_lo"] = answer.t_lo;
+      line["t_hi"] = answer.t_hi;
+    }
+    line["exact_fallback"] = answer.exact_fallback;
+    return line;
+  };
 }
 
 }  // namespace rayform::cases

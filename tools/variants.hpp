@@ -14,4 +14,8 @@ std::vector<std::string> variant_names();
 /// The evaluator for a variant name; throws std::invalid_argument for an unknown one.
 Evaluator evaluator(const std::string& name);
 
+/// The result line of a variant: answer_json, and for "certified" also "t_lo", "t_hi" (for a
+/// hit) and "exact_fallback".
+LineWriter line_writer(const std::string& name);
+
 }  // namespace rayform::cases

@@ -126,6 +126,9 @@ Answer resolve(const Problem& p, std::vector<Crossing> crossings, const OtherNor
     hit.root = static_cast<int>(k);
     hit.rounded.t = answer.line_hits[k];
     hit.t_decimal = decimal(c.t, 40);
+    const CGAL::Comparison_result side = c.t.compare(Rational(hit.rounded.t));
+    hit.t_floor = side == CGAL::SMALLER ? std::nextafter(hit.rounded.t, -INFINITY) : hit.rounded.t;
+    hit.t_ceil = side == CGAL::LARGER ? std::nextafter(hit.rounded.t, INFINITY) : hit.rounded.t;
     hit.rounded.point = round(world);
     hit.rounded.object_point = round(object);
     hit.rounded.normal = world_normal(p.inverse, c.normal);

@@ -48,8 +48,11 @@ double floor_to_double(const CompareWith& compare) {
   std::int64_t lo = ordered_bits(-max), hi = ordered_bits(max);
   if (compare(Rational(-max)) < 0) return -max;  // below every finite double
   if (compare(Rational(max)) >= 0) return max;
-  while (hi - lo > 1) {  // invariant: x ≥ double(lo), x < double(hi)
-    const std::int64_t mid = lo + (hi - lo) / 2;
+  // invariant: x ≥ double(lo), x < double(hi). The span of all doubles exceeds int64, so the
+  // gap is taken in uint64 (exact modulo 2^64).
+  const auto gap = [&] { return static_cast<std::uint64_t>(hi) - static_cast<std::uint64_t>(lo); };
+  while (gap() > 1) {
+    const std::int64_t mid = lo + static_cast<std::int64_t>(gap() / 2);
     (compare(Rational(from_ordered_bits(mid))) >= 0 ? lo : hi) = mid;
   }
   return from_ordered_bits(lo);

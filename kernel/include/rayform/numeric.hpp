@@ -24,7 +24,8 @@ constexpr T gamma(int n) {
 template <class T>
 inline T fast_mul_add(T a, T b, T c) {
 #if defined(__FMA__) || defined(__aarch64__)
-  return std::fma(a, b, c);
+  using std::fma;  // found by argument-dependent lookup for other scalar types
+  return fma(a, b, c);
 #else
   return a * b + c;
 #endif

@@ -32,7 +32,8 @@ RAYFORM_INLINE std::optional<SlabInterval<T>> unit_cube_slabs(const BasicRay<T>&
   for (int i = 0; i < 3; ++i) {
     const T o = ray.origin[i], v = ray.direction[i];
     if (v == T(0)) {
-      if (!(std::abs(o) <= T(1))) return std::nullopt;
+      using std::abs;
+      if (!(abs(o) <= T(1))) return std::nullopt;
       continue;
     }
     const T low = (T(-1) - o) / v, high = (T(1) - o) / v;
@@ -70,9 +71,12 @@ struct Box {
   /// A finite entry or exit t always has its axis (an infinite one is outside every interval).
   template <class T>
   static ObjectHit<T> face_hit(const BasicRay<T>& ray, T t, int axis, T side) {
-    const T sign = std::copysign(T(1), ray.direction[axis]) * side;
+    using std::copysign;
+    const T sign = copysign(T(1), ray.direction[axis]) * side;
     Vector3<T> point = at(ray, t), normal = Vector3<T>::Zero();
-    for (int i = 0; i < 3; ++i) point[i] = std::clamp(point[i], T(-1), T(1));
+    for (int i = 0; i < 3; ++i) {
+      if (i != axis) point[i] = std::clamp(point[i], T(-1), T(1));
+    }
     point[axis] = sign;
     normal[axis] = sign;
     return {t, point, normal};

@@ -31,7 +31,8 @@ struct Cylinder {
       for (const T t : {roots.near, roots.far}) {
         if (!nearest.accepts(ray, t)) continue;
         const Vector3<T> p = at(ray, t);
-        if (std::abs(p.z()) <= T(1)) {
+        using std::abs;
+        if (abs(p.z()) <= T(1)) {
           nearest.keep(t, p, Vector3<T>(p.x(), p.y(), T(0)));
           break;  // the near root, if it counts, is nearer than the far one
         }

@@ -21,7 +21,9 @@ struct QuadraticRoots {
 
 template <class T>
 RAYFORM_INLINE QuadraticRoots<T> quadratic_roots(T a, T b, T c, T discriminant) {
-  const T q = -(b + std::copysign(std::sqrt(discriminant), b));
+  using std::copysign;
+  using std::sqrt;
+  const T q = -(b + copysign(sqrt(discriminant), b));
   const T r0 = q / a, r1 = c / q;
   return r0 < r1 ? QuadraticRoots<T>{r0, r1} : QuadraticRoots<T>{r1, r0};
 }

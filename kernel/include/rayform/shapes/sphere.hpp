@@ -37,7 +37,9 @@ RAYFORM_INLINE std::optional<T> unit_sphere_nearest_root(const Vector3<T>& o, co
   const T a = v.dot(v);
   const T b = -o.dot(v);
   const T c = o.dot(o) - T(1);
-  const T q = b + std::copysign(std::sqrt(discriminant), b);
+  using std::copysign;
+  using std::sqrt;
+  const T q = b + copysign(sqrt(discriminant), b);
   const auto inside = [&](T t) { return t > t_min && t < t_max; };
   if (q > T(0)) {
     if (const T near = c / q; inside(near)) return near;

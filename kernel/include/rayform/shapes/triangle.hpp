@@ -16,13 +16,20 @@ namespace rayform {
 template <class T>
 struct ShearedRay {
   Vector3<T> origin;
-  int kx, ky, kz;
+  int kx = 0, ky = 0, kz = 0;
   T sx, sy, sz;
 
-  explicit ShearedRay(const BasicRay<T>& ray) : origin(ray.origin) {
-    const Vector3<T> magnitude = ray.direction.cwiseAbs();
-    kz = magnitude.x() >= magnitude.y() ? (magnitude.x() >= magnitude.z() ? 0 : 2)
-                                        : (magnitude.y() >= magnitude.z() ? 1 : 2);
+  static int largest_axis(const Vector3<T>& v) {
+    using std::abs;
+    const T x = abs(v.x()), y = abs(v.y()), z = abs(v.z());
+    return x >= y ? (x >= z ? 0 : 2) : (y >= z ? 1 : 2);
+  }
+
+  explicit ShearedRay(const BasicRay<T>& ray) : ShearedRay(ray, largest_axis(ray.direction)) {}
+
+  /// With a given forward axis: any axis with a non-zero component gives the same exact test;
+  /// the largest keeps the shear's factors at most 1 in magnitude.
+  ShearedRay(const BasicRay<T>& ray, int forward) : origin(ray.origin), kz(forward) {
     kx = (kz + 1) % 3;
     ky = (kx + 1) % 3;
     if (ray.direction[kz] < T(0)) std::swap(kx, ky);
@@ -50,7 +57,8 @@ RAYFORM_INLINE T edge_function(T cx, T by, T cy, T bx) {
   const T p = cx * by, q = cy * bx;
   const T e = p - q;
   if (e != T(0)) return e;
-  return std::fma(cx, by, -p) - std::fma(cy, bx, -q);
+  using std::fma;
+  return fma(cx, by, -p) - fma(cy, bx, -q);
 }
 
 /// Where the ray crosses the closed triangle (a, b, c), or nothing. A ray through an edge or

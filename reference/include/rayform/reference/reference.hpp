@@ -24,6 +24,9 @@ struct ExactHit {
   /// Which crossing of the line was taken: the index of t in Answer::line_hits.
   int root = 0;
   std::string t_decimal;  ///< the exact t to 40 significant digits (MPFR), for checks finer than double
+  /// The largest double ≤ t and the smallest double ≥ t (equal when t is a double): a double x
+  /// is ≤ t exactly when x ≤ t_floor, and ≥ t exactly when x ≥ t_ceil.
+  double t_floor = 0, t_ceil = 0;
   /// Unit world normals (correctly rounded) of the other surface parts through the same exact
   /// point: the other faces at a box edge or corner, the cap at a cylinder's rim, the second
   /// triangle at a shared mesh edge. Any of them is as right as `rounded.normal`.
