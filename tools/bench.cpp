@@ -154,10 +154,14 @@ double median(std::vector<double> x) {
 volatile double g_sink = 0;  // keeps every timed loop's answers alive
 
 /// Times every task of a primitive in interleaved rounds (a fresh random order each round, so
-/// drifts of a shared machine fall on all tasks alike) and returns the median ns per ray.
+/// drifts of a shared machine fall on all tasks alike; each timed pass right after an untimed
+/// one of the same task) and returns the median ns per ray.
 std::vector<double> time_tasks(const std::vector<std::pair<std::size_t, Task>>& all, std::size_t rays, double seconds,
                                std::size_t& rounds, std::mt19937_64& rng) {
   const auto once = [&](const Task& t) {
+    // One untimed pass first: the previous task's branches and data must not be billed to
+    // this one (the certified loop, run just before, slowed the fast box twofold otherwise).
+    g_sink = g_sink + t.run();
     const auto start = std::chrono::steady_clock::now();
     g_sink = g_sink + t.run();
     return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count() /

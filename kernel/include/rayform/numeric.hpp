@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 namespace rayform {
 
@@ -24,8 +25,11 @@ constexpr T gamma(int n) {
 template <class T>
 inline T fast_mul_add(T a, T b, T c) {
 #if defined(__FMA__) || defined(__aarch64__)
-  using std::fma;  // found by argument-dependent lookup for other scalar types
-  return fma(a, b, c);
+  if constexpr (std::is_floating_point_v<T>) {
+    return std::fma(a, b, c);
+  } else {
+    return fma(a, b, c);  // other scalar types (intervals) by argument-dependent lookup
+  }
 #else
   return a * b + c;
 #endif

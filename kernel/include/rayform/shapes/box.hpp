@@ -74,9 +74,9 @@ struct Box {
     using std::copysign;
     const T sign = copysign(T(1), ray.direction[axis]) * side;
     Vector3<T> point = at(ray, t), normal = Vector3<T>::Zero();
-    for (int i = 0; i < 3; ++i) {
-      if (i != axis) point[i] = std::clamp(point[i], T(-1), T(1));
-    }
+    const int j = (axis + 1) % 3, k = (axis + 2) % 3;  // the face's own coordinate is set, not clamped
+    point[j] = std::clamp(point[j], T(-1), T(1));
+    point[k] = std::clamp(point[k], T(-1), T(1));
     point[axis] = sign;
     normal[axis] = sign;
     return {t, point, normal};
