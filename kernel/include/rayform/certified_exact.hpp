@@ -83,11 +83,11 @@ inline ExactRay exact_object_ray(const Transform& m, const Ray& ray) {
   return r;
 }
 
-/// An exact crossing of the line with one part of the surface: its parameter and the part's
-/// outward object-space normal at it (the cone's apex: +z), approximately.
+/// An exact crossing of the line with one part of the surface: its parameter and which part
+/// (numbered as below; certified.hpp's part_normal gives each part's normal).
 struct Crossing {
   Surd t;
-  int part;  ///< which part, for the normal: see exact_normal
+  int part;
 };
 
 /// The exact answer: the nearest crossing in (t_min, t_max) as a bracket of doubles, its part,

@@ -28,8 +28,8 @@ struct Interval {
   double lo = 0, hi = 0;
 
   Interval() = default;
-  Interval(double x) : lo(x), hi(x) {}  // NOLINT: a double is an exact point interval
-  Interval(int x) : lo(x), hi(x) {}     // NOLINT: Eigen builds 0 and 1 from int
+  Interval(double x) : lo(x), hi(x) {}  // implicit: a double is an exact point interval
+  Interval(int x) : lo(x), hi(x) {}     // implicit: Eigen builds 0 and 1 from int
   Interval(double l, double h) : lo(l), hi(h) {}
 
   /// Whether the interval is a single double.
