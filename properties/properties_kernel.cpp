@@ -95,7 +95,7 @@ TEST_CASE("Properties, M·M⁻¹ and M⁻¹·M are the identity within the chain
   rc::prop("arbitrary order", [&] { check(*arbitrary_order_transform()); });
 }
 
-TEST_CASE("Properties, from_matrix: M·M⁻¹ is the identity within the refinement bound", "[properties]") {
+TEST_CASE("Properties, from_matrix: M·M⁻¹ and M⁻¹·M are the identity within the adjugate bound", "[properties]") {
   rc::prop("random matrices with κ∞ up to about 10^6", [] {
     Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
     for (int i = 0; i < 3; ++i) {
@@ -110,24 +110,25 @@ TEST_CASE("Properties, from_matrix: M·M⁻¹ is the identity within the refinem
     const double kappa = testing::condition_number(t);
     RC_PRE(kappa <= 1e6);
     RC_LOG() << "M =\n" << m << "\nkappa " << kappa << "\n";
-    // After one refinement step X₁ = X₀ + X₀(I − A·X₀) the exact residual is R₀² plus the
-    // rounding of the step: forming I − A·X₀ (gamma(4)·|A||X₀|), the product with X₀ and the
-    // sum (gamma(4) relative, times |X₀||R₀|, and u·|X₁|). |R₀| ≤ gamma(12)·κ∞ for the
-    // adjugate inverse (Higham §14.1), so R₀² < 10^-18 here; measuring A·X₁ − I rounds by
-    // gamma(4)·|A||X₁|. Elementwise, within 2·(gamma(6)·|M||M⁻¹| + (gamma(12)·κ∞)²) =: B. The
-    // inverse's translation −fl(X·t) rounds by gamma(3)·|X||t|, which M·M⁻¹ multiplies by |A|:
-    // for that column |M⁻¹|'s entries are taken as |X||t|. The refinement targets the right
-    // residual R = M·M⁻¹ − I; the left one is M⁻¹·M − I = M⁻¹·R·M exactly, so it is within
-    // |M⁻¹|·B·|M| plus its own measurement, gamma(5)·|M⁻¹||M| (doubled, as B is).
+    // The adjugate inverse X's residuals A·X − I and X·A − I are both within gamma(12)·κ∞
+    // (Higham §14.1; A·adj(A) = adj(A)·A = det·I makes the bound two-sided). The inverse's
+    // translation −fl(X·t) rounds by gamma(3)·|X||t|, which either product multiplies by |A|
+    // or |X|: for that column the chained magnitudes |X||t| and |A||X||t| stand in. Measuring a
+    // product in double rounds by gamma(5) of the magnitudes (four products and sums, and −1),
+    // doubled for the translation column's chain. A left residual that grows as κ²u (what a
+    // residual-refinement step in double gives) breaks this.
     const Eigen::Matrix4d& f = t.world_from_object();
     const Eigen::Matrix4d& g = t.object_from_world();
     const double r0 = gamma(12) * kappa;
     Eigen::Matrix4d g_chain = g.cwiseAbs();
     g_chain.topRightCorner<3, 1>() = g.topLeftCorner<3, 3>().cwiseAbs() * f.topRightCorner<3, 1>().cwiseAbs();
-    Eigen::Matrix4d forward_bound = 2 * (gamma(6) * (f.cwiseAbs() * g_chain).array() + r0 * r0).matrix();
+    Eigen::Matrix4d forward_bound = (2 * gamma(5) * (f.cwiseAbs() * g_chain).array() + r0).matrix();
     forward_bound.row(3).setZero();  // the bottom rows are exact: [0,0,0,1] both
-    const Eigen::Matrix4d inverse_bound =
-        g.cwiseAbs() * forward_bound * f.cwiseAbs() + 2 * gamma(5) * (g.cwiseAbs() * f.cwiseAbs());
+    // A·(−X·t) + t = −(A·X − I)·t: the right residual, times |t|.
+    forward_bound.topRightCorner<3, 1>().array() += r0 * f.topRightCorner<3, 1>().cwiseAbs().sum();
+    Eigen::Matrix4d inverse_bound = (2 * gamma(5) * (g_chain * f.cwiseAbs()).array() + r0).matrix();
+    inverse_bound.row(3).setZero();
+    inverse_bound.topRightCorner<3, 1>() += 2 * gamma(5) * g.topLeftCorner<3, 3>().cwiseAbs() * f.topRightCorner<3, 1>().cwiseAbs();
     RC_ASSERT(((f * g - Eigen::Matrix4d::Identity()).cwiseAbs().array() <= forward_bound.array()).all());
     RC_ASSERT(((g * f - Eigen::Matrix4d::Identity()).cwiseAbs().array() <= inverse_bound.array()).all());
   });

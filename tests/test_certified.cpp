@@ -1,6 +1,7 @@
 // The certified mode against the exact reference: decisions equal, enclosures hold, on every
 // primitive and every suite family, grazing and surface rays included.
 #include <catch2/catch.hpp>
+#include <random>
 
 #include "check.hpp"
 #include "rayform/certified.hpp"
@@ -44,8 +45,70 @@ TEST_CASE("Certified, exact decisions and enclosures that hold on every family o
 
 TEST_CASE("Certified, the exact fallback is rare on benign cases", "[certified][reference]") {
   // The goal is at most one case in 10⁴; the suite's cases are decided with a margin, so the
-  // interval filter should decide all of them.
+  // ball filter should decide all of them.
   long fallbacks = 0;
   for (const cases::Case& c : cases::suite_cases("benign", "all", 10000, 20261216)) fallbacks += certified(c).exact_fallback;
   CHECK(fallbacks <= 1);
+}
+
+TEST_CASE("Certified, when the ball filter decides, the hit is the fast kernel's bit for bit", "[certified]") {
+  // The balls' midpoints round exactly as the doubles do, so the filter costs no accuracy
+  // relative to `fast` and changes no answer it decides.
+  long decided = 0;
+  for (const std::string& family : cases::suite_names()) {
+    for (const cases::Case& c : cases::suite_cases(family, "all", 700, 20261217)) {
+      const CertifiedAnswer answer = certified(c);
+      if (answer.exact_fallback) continue;
+      ++decided;
+      const std::optional<Hit> fast =
+          std::visit([&](const auto& shape) { return intersect(Instance{shape, c.transform}, c.ray); }, c.shape);
+      CAPTURE(family, c.ray.origin.transpose(), c.ray.direction.transpose());
+      REQUIRE(answer.hit.has_value() == fast.has_value());
+      if (!fast) continue;
+      REQUIRE(answer.hit->t == fast->t);
+      REQUIRE(answer.hit->point == fast->point);
+      REQUIRE(answer.hit->normal == fast->normal);
+      REQUIRE(answer.hit->object_point == fast->object_point);
+    }
+  }
+  CHECK(decided > 4000);
+}
+
+TEST_CASE("Certified, the error of the kernel's own inverse is inside the enclosure", "[certified][reference]") {
+  // A transform whose stored inverse is off on purpose: composing from_matrix(M).inverse()
+  // (forward X, inverse M) with from_matrix(M) (forward M, inverse X) stores fl(X·M) = I + F
+  // as both the forward matrix and its inverse, though the exact inverse is about I − F. With
+  // κ(M) ≈ 4·10⁶, |F| ≈ 10⁻¹⁰: about 10⁶ times the rounding of the fast kernel's products, so
+  // only the a-posteriori term η ≥ ‖(I + F)⁻¹ − (I + F)‖∞ of object_ray_bound puts the exact
+  // object ray inside the balls (the test fails without it).
+  const Eigen::Matrix3d rotation = (Transform::rotate_z(0.7) * Transform::rotate_y(-1.1) * Transform::rotate_x(0.4))
+                                       .world_from_object()
+                                       .topLeftCorner<3, 3>();
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix.topLeftCorner<3, 3>() = rotation * Eigen::Vector3d(2, 0.5, 1e-6).asDiagonal() * rotation.transpose();
+  matrix.topRightCorner<3, 1>() = Eigen::Vector3d(0.25, -1.5, 2);
+  const Transform ill = Transform::from_matrix(matrix);
+  const Transform m = ill.inverse() * ill;
+  REQUIRE(m.world_from_object() == m.object_from_world());
+  REQUIRE((m.world_from_object() - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff() > 1e-12);
+  std::mt19937_64 random(20261218);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  int hits = 0, decided = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector3d target = 0.5 * Eigen::Vector3d(uniform(random), uniform(random), uniform(random));
+    const Eigen::Vector3d origin = target + 1e3 * Eigen::Vector3d(uniform(random), uniform(random), uniform(random));
+    const cases::Case c{nullptr, i % 2 == 0 ? cases::AnyShape(Sphere{}) : cases::AnyShape(Box{}), m,
+                        Ray{origin, target - origin}};
+    const auto exact = cases::exact_answer(c);
+    const CertifiedAnswer answer = certified(c);
+    CAPTURE(i, answer.t_lo, answer.t_hi, answer.exact_fallback);
+    REQUIRE(answer.hit.has_value() == exact.hit.has_value());
+    if (!exact.hit) continue;
+    ++hits;
+    decided += !answer.exact_fallback;
+    REQUIRE(answer.t_lo <= exact.hit->t_floor);
+    REQUIRE(answer.t_hi >= exact.hit->t_ceil);
+  }
+  CHECK(hits > 300);
+  CHECK(decided > 300);  // the filter decides them: the test is about its enclosures
 }

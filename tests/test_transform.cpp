@@ -14,17 +14,18 @@ namespace {
 
 constexpr double k_u = rayform::unit_roundoff<double>;
 
-/// Whether |A·X − I| ≤ 2·gamma(3)·|A||X| + κ²u² elementwise. After one refinement step the
-/// residual is dominated by the rounding of the final product, gamma(3)·|A||X| (Higham §3.5),
-/// plus the second-order term O(κ²u²) the step leaves (Higham §14.1); the factor 2 covers the
-/// rounding of the residual itself.
+/// Whether both residuals |A·X − I| and |X·A − I| are within gamma(12)·κ∞ + gamma(4)·|A||X|
+/// elementwise: the adjugate inverse's residuals are within gamma(12)·κ∞ (Higham §14.1; the
+/// adjugate's A·adj(A) = adj(A)·A = det·I makes the bound two-sided), and measuring them in
+/// double rounds each entry by gamma(4)·|A||X| (three products, three sums and the −1).
 bool inverse_residual_within_bound(const Eigen::Matrix3d& a, const Eigen::Matrix3d& x) {
   const double kappa =
       a.cwiseAbs().rowwise().sum().maxCoeff() * x.cwiseAbs().rowwise().sum().maxCoeff();
-  const Eigen::Matrix3d residual = (a * x - Eigen::Matrix3d::Identity()).cwiseAbs();
-  const Eigen::Matrix3d bound =
-      (2 * rayform::gamma(3) * (a.cwiseAbs() * x.cwiseAbs())).array() + kappa * kappa * k_u * k_u;
-  return (residual.array() <= bound.array()).all();
+  const Eigen::Matrix3d right = (a * x - Eigen::Matrix3d::Identity()).cwiseAbs();
+  const Eigen::Matrix3d left = (x * a - Eigen::Matrix3d::Identity()).cwiseAbs();
+  const Eigen::Matrix3d bound = (rayform::gamma(4) * (a.cwiseAbs() * x.cwiseAbs())).array() + rayform::gamma(12) * kappa;
+  const Eigen::Matrix3d left_bound = (rayform::gamma(4) * (x.cwiseAbs() * a.cwiseAbs())).array() + rayform::gamma(12) * kappa;
+  return (right.array() <= bound.array()).all() && (left.array() <= left_bound.array()).all();
 }
 
 double max_abs_error(const Matrix& m, const Matrix& expected) {

@@ -95,10 +95,14 @@ std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
                    }
                    return sink;
                  }});
+  // Certified queries on prepared instances (certify: the transform's bound, once), as a
+  // scene would hold them; the float baseline likewise converts its instances beforehand.
+  auto certified = std::make_shared<std::vector<CertifiedInstance<Shape>>>();
+  for (const Instance<Shape>& instance : *instances) certified->push_back(certify(instance));
   out.push_back({"certified", "intersect", [=] {
                    double sink = 0;
                    for (std::size_t i = 0; i < rays->size(); ++i) {
-                     sink += sum_hits(intersect_certified((*instances)[i], (*rays)[i]).hit);
+                     sink += sum_hits(intersect_certified((*certified)[i], (*rays)[i]).hit);
                    }
                    return sink;
                  }});

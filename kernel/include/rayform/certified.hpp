@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "rayform/accurate.hpp"
+#include "rayform/ball.hpp"
 #include "rayform/certified_exact.hpp"
 #include "rayform/interval.hpp"
 
@@ -15,90 +16,108 @@ namespace rayform {
 struct CertifiedAnswer {
   std::optional<Hit> hit;
   double t_lo = 0, t_hi = 0;
-  bool exact_fallback = false;  ///< the interval filter could not decide; rationals did
+  bool exact_fallback = false;  ///< the ball filter could not decide; rationals did
 };
+
+/// Per transform, what the certified mode needs to enclose the exact object-space ray around
+/// the fast kernel's rounded one: radius(origin) = origin_scale·‖o‖∞ + origin_offset and
+/// radius(direction) = direction_scale·‖v‖∞ in every component, for the world ray (o, v).
+/// Computed once per transform (`certify`), so a query pays two norms and two multiply-adds.
+struct ObjectRayBound {
+  double origin_scale = 0, origin_offset = 0, direction_scale = 0;
+  bool valid = true;  ///< false when ‖I − A·X‖∞ < 1 cannot be shown: every query goes exact
+};
+
+/// The bound for a transform with linear part A, translation c and the kernel's inverse
+/// (X, x_c), derived in docs/accuracy.md ("certified mode"):
+/// - the fast kernel computes fl(X·o + x_c), within gamma(4)·(‖X‖∞·‖o‖∞ + ‖x_c‖∞) of X·o + x_c
+///   in any summation order, FMA or not (Higham §3.1), and fl(X·v) within gamma(3)·‖X‖∞·‖v‖∞;
+/// - the exact object ray is A⁻¹(o − c) and A⁻¹v; with the right residual E = I − A·X,
+///   A⁻¹ − X = A⁻¹·E and A⁻¹ = X·(I − E)⁻¹ give η = ‖X‖∞·‖E‖∞/(1 − ‖E‖∞) ≥ ‖X − A⁻¹‖∞ (an
+///   a-posteriori residual bound: the error of the kernel's own M⁻¹), and
+///   |x_c + A⁻¹c| ≤ |x_c + X·c| + η·‖c‖∞.
+/// Every quantity is evaluated in outward-rounded intervals; gamma(n) is replaced by the
+/// larger (n + 1)·u. Identity is exact; a translation rounds one addition.
+inline ObjectRayBound object_ray_bound(const Transform& m) {
+  ObjectRayBound bound;
+  const Eigen::Matrix4d& f = m.world_from_object();
+  const Eigen::Matrix4d& g = m.object_from_world();
+  const auto inf_norm = [](const Eigen::Vector3d& v) { return Interval(v.cwiseAbs().maxCoeff()); };
+  const Interval u(0x1p-53);
+  const Interval x_c = inf_norm(g.topRightCorner<3, 1>());
+  if (m.kind() == TransformKind::identity) return bound;
+  if (m.kind() == TransformKind::translation) {
+    Interval gap(0);  // |x_c + c|: zero when the inverse holds −c exactly
+    for (int i = 0; i < 3; ++i) gap = Interval(0, std::max(gap.hi, abs(Interval(g(i, 3)) + Interval(f(i, 3))).hi));
+    bound.origin_scale = (Interval(2) * u).hi;
+    bound.origin_offset = (Interval(2) * u * x_c + gap).hi;
+    return bound;
+  }
+  Interval e_norm(0), x_norm(0), offset(0);
+  for (int i = 0; i < 3; ++i) {
+    Interval e_row(0), x_row(0), residual(g(i, 3));
+    for (int k = 0; k < 3; ++k) {
+      Interval e(i == k ? 1.0 : 0.0);
+      for (int j = 0; j < 3; ++j) e -= Interval(f(i, j)) * Interval(g(j, k));
+      e_row += abs(e);
+      x_row += Interval(std::abs(g(i, k)));
+      residual += Interval(g(i, k)) * Interval(f(k, 3));
+    }
+    e_norm = Interval(0, std::max(e_norm.hi, e_row.hi));
+    x_norm = Interval(0, std::max(x_norm.hi, x_row.hi));
+    offset = Interval(0, std::max(offset.hi, abs(residual).hi));
+  }
+  if (!(e_norm.hi < 1)) {
+    bound.valid = false;
+    return bound;
+  }
+  const Interval eta = e_norm * x_norm / (Interval(1) - Interval(e_norm.hi));
+  bound.origin_scale = (Interval(5) * u * x_norm + eta).hi;
+  bound.origin_offset = (Interval(5) * u * x_c + offset + eta * inf_norm(f.topRightCorner<3, 1>())).hi;
+  bound.direction_scale = (Interval(4) * u * x_norm + eta).hi;
+  return bound;
+}
 
 namespace detail {
 
-/// An interval enclosing A⁻¹·d exactly, around the refined y: with the residual r = d − A·y
-/// and E = I − X·A both enclosed in interval arithmetic, A⁻¹ = (I − E)⁻¹·X gives
-/// |A⁻¹·d − y| = |A⁻¹·r| ≤ ‖X‖∞·‖r‖∞ / (1 − ‖E‖∞) (an a-posteriori residual bound: it includes
-/// the error of the kernel's own M⁻¹). Undecided when ‖E‖∞ is not certainly below 1.
-inline Vector3<Interval> enclose_solution(const Eigen::Matrix3d& a, const Eigen::Matrix3d& x, const Vector3Pair& d,
-                                          const Interval& inverse_norm) {
-  const Vector3Pair y = solve_refined(a, x, d);
-  Interval residual_norm(0);
+/// The ball ray: the fast kernel's object ray as midpoints, the bound as radii.
+inline BasicRay<Ball> enclose(const Ray& object_ray, const Ray& world_ray, const ObjectRayBound& bound) {
+  const auto radius = [](double scale, double norm, double offset) {
+    return scale == 0 && offset == 0 ? 0.0 : widen(scale * norm + offset);
+  };
+  const double ro = radius(bound.origin_scale, world_ray.origin.cwiseAbs().maxCoeff(), bound.origin_offset);
+  const double rv = radius(bound.direction_scale, world_ray.direction.cwiseAbs().maxCoeff(), 0);
+  BasicRay<Ball> r;
   for (int i = 0; i < 3; ++i) {
-    Interval r = Interval(d.hi[i]) + Interval(d.lo[i]);
-    for (int j = 0; j < 3; ++j) r -= Interval(a(i, j)) * Interval(y.hi[j]);
-    residual_norm = Interval(0, std::max(residual_norm.hi, abs(r).hi));
+    r.origin[i] = Ball(object_ray.origin[i], ro);
+    r.direction[i] = Ball(object_ray.direction[i], rv);
   }
-  const double radius = (residual_norm * inverse_norm).hi;
-  Vector3<Interval> enclosure;
-  for (int i = 0; i < 3; ++i) enclosure[i] = Interval(y.hi[i]) + Interval(-radius, radius);
-  return enclosure;
-}
-
-/// An upper bound on ‖A⁻¹‖∞ from the kernel's X: ‖X‖∞ / (1 − ‖I − X·A‖∞), all in intervals.
-inline Interval inverse_norm_bound(const Eigen::Matrix3d& a, const Eigen::Matrix3d& x) {
-  double e_norm = 0, x_norm = 0;
-  for (int i = 0; i < 3; ++i) {
-    Interval e_row(0), x_row(0);
-    for (int k = 0; k < 3; ++k) {
-      Interval e(i == k ? 1.0 : 0.0);
-      for (int j = 0; j < 3; ++j) e -= Interval(x(i, j)) * Interval(a(j, k));
-      e_row += abs(e);
-      x_row += Interval(std::abs(x(i, k)));
-    }
-    e_norm = std::max(e_norm, e_row.hi);
-    x_norm = std::max(x_norm, x_row.hi);
-  }
-  if (!(e_norm < 1)) throw Undecided();
-  return Interval(0, (Interval(x_norm) / (Interval(1) - Interval(e_norm))).hi);
-}
-
-/// The exact object-space ray, enclosed: exact points for identity, one subtraction for a
-/// translation, the residual bound otherwise.
-inline BasicRay<Interval> enclose_object_ray(const Transform& m, const Ray& ray) {
-  const Eigen::Matrix4d& f = m.world_from_object();
-  BasicRay<Interval> r;
-  r.t_min = Interval(ray.t_min);
-  r.t_max = Interval(ray.t_max);
-  if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
-    for (int i = 0; i < 3; ++i) {
-      r.origin[i] = Interval(ray.origin[i]) - Interval(f(i, 3));
-      r.direction[i] = Interval(ray.direction[i]);
-    }
-    return r;
-  }
-  const Eigen::Matrix3d a = f.topLeftCorner<3, 3>();
-  const Eigen::Matrix3d x = m.object_from_world().topLeftCorner<3, 3>();
-  const Interval inverse_norm = inverse_norm_bound(a, x);
-  r.origin = enclose_solution(a, x, two_sum(ray.origin, Eigen::Vector3d(-f.topRightCorner<3, 1>())), inverse_norm);
-  r.direction = enclose_solution(a, x, {ray.direction, Eigen::Vector3d::Zero()}, inverse_norm);
+  r.t_min = Ball(object_ray.t_min);
+  r.t_max = Ball(object_ray.t_max);
   return r;
 }
 
-/// The shapes' own algorithms in interval arithmetic: t enclosed, or a decided miss.
+/// The shapes' own algorithms on balls: the fast kernel's hit in the midpoints, or a decided miss.
 template <class Shape>
-std::optional<Interval> interval_t(const Shape& shape, const BasicRay<Interval>& r) {
-  const auto h = shape.intersect(r);
-  if (!h) return std::nullopt;
-  return h->t;
+RAYFORM_INLINE std::optional<ObjectHit<Ball>> ball_intersect(const Shape& shape, const BasicRay<Ball>& r) {
+  return shape.intersect(r);
 }
-inline std::optional<Interval> interval_t(const Mesh& mesh, const BasicRay<Interval>& r) {
-  // The forward axis from the midpoints (any non-zero axis gives the same exact test).
-  const Eigen::Vector3d mid(r.direction[0].mid(), r.direction[1].mid(), r.direction[2].mid());
-  const ShearedRay<Interval> sheared(r, ShearedRay<double>::largest_axis(mid));
-  std::optional<Interval> nearest;
+/// The mesh's scan (Mesh::nearest_face) on balls, with the forward axis the fast kernel picks.
+inline std::optional<ObjectHit<Ball>> ball_intersect(const Mesh& mesh, const BasicRay<Ball>& r) {
+  const Eigen::Vector3d mid(r.direction[0].m, r.direction[1].m, r.direction[2].m);
+  const ShearedRay<Ball> sheared(r, ShearedRay<double>::largest_axis(mid));
+  const auto ball = [](const Eigen::Vector3d& p) { return Vector3<Ball>(Ball(p.x()), Ball(p.y()), Ball(p.z())); };
+  NearestHit<Ball> nearest;
   const auto& v = mesh.vertices();
-  const auto point = [](const Eigen::Vector3d& p) { return Vector3<Interval>(Interval(p.x()), Interval(p.y()), Interval(p.z())); };
-  for (const Mesh::Face& f : mesh.faces()) {
-    const auto crossing = cross_triangle(sheared, point(v[f[0]]), point(v[f[1]]), point(v[f[2]]));
-    if (crossing && crossing->t > r.t_min && crossing->t < (nearest ? *nearest : r.t_max)) nearest = crossing->t;
+  for (std::size_t f = 0; f < mesh.faces().size(); ++f) {
+    const Mesh::Face& face = mesh.faces()[f];
+    const auto crossing = cross_triangle(sheared, ball(v[face[0]]), ball(v[face[1]]), ball(v[face[2]]));
+    if (crossing && nearest.accepts(r, crossing->t)) nearest.keep(crossing->t, at(r, crossing->t), ball(mesh.face_normals()[f]));
   }
-  return nearest;
+  return nearest.hit;
 }
+
+inline Eigen::Vector3d mids(const Vector3<Ball>& v) { return {v[0].m, v[1].m, v[2].m}; }
 
 template <class Shape>
 Eigen::Vector3d shape_face_normal(const Shape&, std::size_t) {
@@ -126,56 +145,72 @@ Eigen::Vector3d part_normal(const Shape& shape, int part, const Eigen::Vector3d&
 }
 }  // namespace detail
 
-/// Certified mode, world space. The object-space ray is enclosed rigorously (including the
-/// error of the kernel's double M⁻¹) and the primitive's own algorithm runs on it in interval
-/// arithmetic: when every comparison is decided for every value in the enclosures — the exact
-/// inputs among them — the exact computation takes the same branches, so hit/miss and the root
-/// are the exact ones and the t interval holds the exact t. When a comparison is undecided the
-/// case goes to exact rational arithmetic (certified_exact.hpp), which decides and brackets t
-/// between adjacent doubles. The reported t is then the correctly rounded one, and otherwise
-/// the accurate mode's when it lies in the enclosure (it almost always does), else the
-/// enclosure's nearest end; point and normal come from the accurate mode, or from the part
-/// the exact arithmetic named when the two differ.
+/// An instance prepared for certified queries: the object-ray bound of its transform is
+/// computed once, here, rather than per ray.
 template <class Shape>
-CertifiedAnswer intersect_certified(const Instance<Shape>& instance, const Ray& ray) {
+struct CertifiedInstance {
+  Instance<Shape> instance;
+  ObjectRayBound bound;
+};
+template <class Shape>
+CertifiedInstance<Shape> certify(const Instance<Shape>& instance) {
+  return {instance, object_ray_bound(instance.world_from_object)};
+}
+
+namespace detail {
+/// The exact fallback: rationals decide hit/miss and the part and bracket t between adjacent
+/// doubles; t is then the correctly rounded one, and the normal is the part's at the point
+/// of the refined object ray. Kept out of line: it runs on few rays.
+template <class Shape>
+[[gnu::noinline]] CertifiedAnswer certified_by_exact(const Instance<Shape>& instance, const Ray& ray) {
   const Transform& m = instance.world_from_object;
   CertifiedAnswer answer;
-  std::optional<int> exact_part;
-  double exact_nearest = 0;
-  try {
-    const std::optional<Interval> t = detail::interval_t(instance.shape, detail::enclose_object_ray(m, ray));
-    if (!t) return answer;
-    answer.t_lo = t->lo;
-    answer.t_hi = t->hi;
-  } catch (const Undecided&) {
-    answer.exact_fallback = true;
-    const exact::ExactAnswer e = exact::answer(instance.shape, exact::exact_object_ray(m, ray), ray);
-    if (!e.hit) return answer;
-    answer.t_lo = e.t_lo;
-    answer.t_hi = e.t_hi;
-    exact_part = e.part;
-    exact_nearest = e.t_nearest;
-  }
-  std::optional<Hit> hit = intersect_accurate(instance, ray);
-  if (exact_part) {
-    // After the fallback: the correctly rounded t, and the normal of the part the exact
-    // arithmetic named (near an edge or rim the fast kernel may have seen the other one).
-    const double t = exact_nearest;
-    const ObjectRayPair r = object_ray_pair(m, ray);
-    const Eigen::Vector3d p = hit && hit->t == t ? hit->object_point
-                                                 : Eigen::Vector3d((r.origin.hi + r.origin.lo) + t * (r.direction.hi + r.direction.lo));
-    hit = Hit{t, at(ray, t), normal_to_world(m, detail::part_normal(instance.shape, *exact_part, p)), p};
-  } else if (!hit || hit->t < answer.t_lo || hit->t > answer.t_hi) {
-    // The accurate mode decided otherwise, or its t fell just outside the enclosure: the
-    // enclosure's nearest end, with the fast kernel's part when it saw one.
-    const double t = hit ? std::clamp(hit->t, answer.t_lo, answer.t_hi) : answer.t_lo;
-    const ObjectRayPair r = object_ray_pair(m, ray);
-    const Eigen::Vector3d p = (r.origin.hi + r.origin.lo) + t * (r.direction.hi + r.direction.lo);
-    const Eigen::Vector3d n = hit ? Eigen::Vector3d(m.world_from_object().topLeftCorner<3, 3>().transpose() * hit->normal) : p;
-    hit = Hit{t, at(ray, t), normal_to_world(m, n), p};
-  }
-  answer.hit = hit;
+  answer.exact_fallback = true;
+  const exact::ExactAnswer e = exact::answer(instance.shape, exact::exact_object_ray(m, ray), ray);
+  if (!e.hit) return answer;
+  answer.t_lo = e.t_lo;
+  answer.t_hi = e.t_hi;
+  const double t = e.t_nearest;
+  const ObjectRayPair r = object_ray_pair(m, ray);
+  const Eigen::Vector3d p = (r.origin.hi + r.origin.lo) + t * (r.direction.hi + r.direction.lo);
+  answer.hit = Hit{t, at(ray, t), normal_to_world(m, part_normal(instance.shape, e.part, p)), p};
   return answer;
+}
+}  // namespace detail
+
+/// Certified mode, world space. The fast kernel's own computation is run on balls: the
+/// midpoints are the fast kernel's doubles, bit for bit, and the radii enclose the exact
+/// object-space ray (the error of the kernel's double M⁻¹ included) and every rounding after
+/// it. When every comparison is decided for every value in the balls — the exact inputs among
+/// them — the exact computation takes the same branches, so hit/miss and the root are the
+/// exact ones and the ball of t holds the exact t: the answer is the fast kernel's hit (t,
+/// point, normal) with that enclosure. When a comparison is undecided the case goes to exact
+/// rational arithmetic (certified_exact.hpp), which decides, brackets t between adjacent
+/// doubles and reports the correctly rounded t.
+template <class Shape>
+CertifiedAnswer intersect_certified(const CertifiedInstance<Shape>& prepared, const Ray& ray) {
+  const Transform& m = prepared.instance.world_from_object;
+  try {
+    if (!prepared.bound.valid) throw Undecided();
+    const Ray object_ray = to_object_space(m, ray);
+    const auto h = detail::ball_intersect(prepared.instance.shape, detail::enclose(object_ray, ray, prepared.bound));
+    CertifiedAnswer answer;
+    if (!h) return answer;
+    const double t = h->t.m;
+    answer.t_lo = h->t.lo();
+    answer.t_hi = h->t.hi();
+    answer.hit = Hit{t, at(ray, t), normal_to_world(m, detail::mids(h->normal)), detail::mids(h->point)};
+    return answer;
+  } catch (const Undecided&) {
+    return detail::certified_by_exact(prepared.instance, ray);
+  }
+}
+
+/// Certified mode for a one-off query: prepares the instance (about as costly as the query
+/// itself) and asks it. Prepare once with `certify` when a transform serves many rays.
+template <class Shape>
+CertifiedAnswer intersect_certified(const Instance<Shape>& instance, const Ray& ray) {
+  return intersect_certified(certify(instance), ray);
 }
 
 }  // namespace rayform

@@ -27,8 +27,9 @@ class InvalidTransform : public std::invalid_argument {
 
 /// Largest accepted condition number κ∞(A) = ‖A‖∞·‖A⁻¹‖∞ of the linear part of a matrix given to
 /// `from_matrix`. To first order the computed inverse has a relative error of κ·u (Higham §14.1);
-/// 2^43 keeps κ·u ≤ 2^-10, so the residual-refinement step contracts and the inverse keeps at least
-/// about 43 good bits. Beyond it the matrix is refused as numerically singular.
+/// 2^43 keeps κ·u ≤ 2^-10, so the inverse keeps at least about 10 good bits and residual bounds
+/// such as the certified mode's ‖I − A·X‖∞ < 1 stay provable. Beyond it the matrix is refused
+/// as numerically singular.
 inline constexpr double k_max_condition_number = 0x1p43;
 
 /// Tolerance on max|AᵀA − c·I| (relative to c) under which `from_matrix` calls a linear part
@@ -62,9 +63,12 @@ class Transform {
   static Transform rotate_z_degrees(double degrees);
 
   /// A given object-to-world matrix. Its inverse: the adjugate over the determinant of the
-  /// linear part, scaled by a power of two first (so that neither can overflow or underflow),
-  /// then one step of residual refinement X ← X + X(I − A·X), which brings the inverse close to
-  /// the accuracy double allows when κ(A)·u is small (Higham §14.1). Throws InvalidTransform.
+  /// linear part, scaled by a power of two first (so that neither can overflow or underflow).
+  /// Both residuals A·X − I and X·A − I stay within a few u·κ(A) (measured ≤ 3u·κ∞ on random
+  /// matrices with κ up to 10¹²). No residual-refinement step X ← X + X(I − A·X) follows: with
+  /// the residual formed in double it improves the right residual by about 1u and makes the
+  /// left one grow as κ²u (3·10⁻⁵ at κ = 10¹²), so X·A·p, an object point mapped out and back,
+  /// would lose digits. Throws InvalidTransform.
   static Transform from_matrix(const Matrix& world_from_object);
 
   /// M, taking object-space points to world space.
@@ -258,7 +262,6 @@ inline Transform Transform::from_matrix(const Matrix& world_from_object) {
     throw InvalidTransform("matrix linear part is numerically singular (condition number " +
                            std::to_string(condition) + " > 2^43)");
   }
-  x += x * (Eigen::Matrix3d::Identity() - scaled * x);
   Matrix inverse = Matrix::Identity();
   inverse.topLeftCorner<3, 3>() = x.unaryExpr([&](double v) { return std::ldexp(v, -exponent); });
   inverse.topRightCorner<3, 1>() =

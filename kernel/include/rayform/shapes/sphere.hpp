@@ -15,12 +15,20 @@ namespace rayform {
 /// (|o × v| ≈ |v|) its rounding error is about 2u·|o|·a, where b² − a·c's is about u·|o|²·a: for
 /// an origin k radii away the textbook form loses k times more. It needs no division, so a
 /// miss is known early.
+/// x·y summed left to right, for every scalar type alike: Eigen's dot may reassociate for
+/// doubles (SIMD), and the certified mode relies on its ball midpoints rounding exactly as the
+/// double computation does.
+template <class T>
+RAYFORM_INLINE T dot3(const Vector3<T>& x, const Vector3<T>& y) {
+  return x.x() * y.x() + x.y() * y.y() + x.z() * y.z();
+}
+
 template <class T>
 RAYFORM_INLINE T unit_sphere_discriminant(const Vector3<T>& o, const Vector3<T>& v) {
   const T x = o.y() * v.z() - o.z() * v.y();
   const T y = o.z() * v.x() - o.x() * v.z();
   const T z = o.x() * v.y() - o.y() * v.x();
-  return v.dot(v) - (x * x + y * y + z * z);
+  return dot3(v, v) - (x * x + y * y + z * z);
 }
 
 /// The nearest root of |o + t·v|² = 1 in the open interval (t_min, t_max), for an object-space
@@ -34,9 +42,9 @@ RAYFORM_INLINE std::optional<T> unit_sphere_nearest_root(const Vector3<T>& o, co
                                                          T t_min, T t_max) {
   const T discriminant = unit_sphere_discriminant(o, v);
   if (!(discriminant >= T(0))) return std::nullopt;
-  const T a = v.dot(v);
-  const T b = -o.dot(v);
-  const T c = o.dot(o) - T(1);
+  const T a = dot3(v, v);
+  const T b = -dot3(o, v);
+  const T c = dot3(o, o) - T(1);
   using std::copysign;
   using std::sqrt;
   const T q = b + copysign(sqrt(discriminant), b);
