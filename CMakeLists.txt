@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(rayform VERSION 0.1.0 DESCRIPTION "Ray/transformed-geometry intersection, fast and exact" LANGUAGES CXX)
+project(rayform VERSION 0.2.0 DESCRIPTION "Ray/transformed-geometry intersection, fast and exact" LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -19,6 +19,8 @@ option(RAYFORM_NATIVE "Compile the project's own code for this CPU (-march=nativ
 option(RAYFORM_WERROR "Treat warnings in the project's own code as errors" OFF)
 
 include(cmake/warnings.cmake)
+include(GNUInstallDirs)
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/rayform/version.hpp @ONLY)
 
 add_subdirectory(kernel)
 if(RAYFORM_BUILD_REFERENCE)
@@ -36,3 +38,5 @@ endif()
 if(RAYFORM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+include(cmake/install.cmake)
+include(cmake/docs.cmake)

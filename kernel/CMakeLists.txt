@@ -5,9 +5,13 @@ add_library(rayform::kernel ALIAS rayform_kernel)
 set_target_properties(rayform_kernel PROPERTIES EXPORT_NAME kernel)
 target_include_directories(rayform_kernel INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rayform_kernel INTERFACE Eigen3::Eigen)
 target_compile_features(rayform_kernel INTERFACE cxx_std_17)
+# The kernel's error bounds count every rounding: GCC and Clang must not contract a*b + c into
+# an FMA on their own (GNU dialects do by default), so every user of the headers gets this.
+target_compile_options(rayform_kernel INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 
 # The certified mode's exact fallback needs Boost.Multiprecision (header-only); it is a target
 # of its own so a plain kernel user does not need Boost.

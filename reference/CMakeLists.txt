@@ -11,4 +11,4 @@ target_include_directories(rayform_reference PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(rayform_reference
   PUBLIC rayform::kernel
-  PRIVATE CGAL::CGAL Boost::headers mpfr gmp rayform_build_settings)
+  PRIVATE CGAL::CGAL Boost::headers mpfr gmp $<BUILD_INTERFACE:rayform_build_settings>)

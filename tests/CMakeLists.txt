@@ -49,3 +49,11 @@ if(TARGET rayform_reference)
   set_tests_properties(rayform_bench_json PROPERTIES LABELS unit)
   target_link_libraries(test_reference PRIVATE rayform_cases rayform_testing)
 endif()
+
+# cmake --install, then a separate project finds the package and runs (examples/consumer).
+if(TARGET rayform_reference AND TARGET rayform)
+  add_test(NAME rayform_install_consumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
+  set_tests_properties(rayform_install_consumer PROPERTIES LABELS install)
+endif()

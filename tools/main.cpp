@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <fstream>
 #include <iostream>
+#include <string>
 
 #include "cases.hpp"
 #include "bench.hpp"
@@ -31,6 +32,7 @@ std::istream* open_input(const std::string& path, std::ifstream& file) {
 
 int main(int argc, char** argv) {
   CLI::App app{"rayform: ray / transformed-primitive intersection, fast and exact"};
+  app.set_version_flag("--version", std::string("rayform ") + rayform::version, "Print rayform's version and exit");
   app.require_subcommand(1);
 
   app.add_subcommand("example", "Print the architecture's worked example step by step");
@@ -95,6 +97,8 @@ int main(int argc, char** argv) {
     return app.exit(help);
   } catch (const CLI::CallForAllHelp& help) {
     return app.exit(help);
+  } catch (const CLI::CallForVersion& version) {
+    return app.exit(version);
   } catch (const CLI::ParseError& error) {
     app.exit(error);
     return 2;  // every usage error, whatever CLI11's own code for it

@@ -14,3 +14,9 @@
 #include "rayform/shapes/plane.hpp"
 #include "rayform/shapes/sphere.hpp"
 #include "rayform/transform.hpp"
+#include "rayform/version.hpp"
+
+/// Ray/transformed-primitive intersection: transforms (Transform), canonical primitives
+/// (Sphere, Plane, Disk, Box, Cylinder, Cone, Mesh) placed by them (Instance), and the queries
+/// in three modes — intersect/occluded (fast), intersect_accurate, intersect_certified.
+namespace rayform {}
