@@ -10,6 +10,7 @@ packages=(
   catch2 librapidcheck-dev libbenchmark-dev       # tests, properties, benchmarks
   libtbb-dev
   gnuplot-nox                                     # the report's plots
+  clang-14 libclang-rt-14-dev llvm-14             # the asan-ubsan preset: sanitizers, libFuzzer, symbolizer
 )
 
 missing=()

@@ -38,6 +38,8 @@ if(TARGET rayform_reference)
   rayform_add_test(test_reference test_reference.cpp)
   rayform_add_test(test_accurate test_accurate.cpp)
   rayform_add_test(test_certified test_certified.cpp)
+  rayform_add_test(test_extreme test_extreme.cpp)
+  target_link_libraries(test_extreme PRIVATE rayform_cases)
   target_link_libraries(test_certified PRIVATE rayform_cases)
   target_link_libraries(test_accurate PRIVATE rayform_cases rayform_testing)
   add_test(NAME rayform_report_files

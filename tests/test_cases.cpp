@@ -166,3 +166,47 @@ TEST_CASE("Eval, every primitive is accepted, and bad meshes are refused with a 
     CHECK_THAT(run.results[shapes + i]["error"].get<std::string>(), Catch::Contains(bad[i].second));
   }
 }
+
+TEST_CASE("Eval, deeply nested JSON and lines of megabytes are answered in their place", "[eval]") {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string deep_id = R"({"id":)" + std::string(100000, '[') + std::string(100000, ']') +
+                              R"(,"shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})";
+  const std::string long_line = R"({"id":"long","note":")" + std::string(5 << 20, 'x') +
+                                R"(","shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})";
+  const auto run = run_eval(deep + "\n" + deep_id + "\n" + long_line + "\n" + k_worked_example);
+  REQUIRE(run.results.size() == 4);
+  CHECK(run.refused == 2);
+  CHECK_THAT(run.results[0]["error"].get<std::string>(), Catch::Contains("nested deeper than 64"));
+  CHECK_THAT(run.results[1]["error"].get<std::string>(), Catch::Contains("nested deeper than 64"));
+  CHECK(run.results[2]["id"] == "long");
+  CHECK(run.results[2]["t"] == 4.0);
+  CHECK(run.results[3]["hit"] == true);
+}
+
+TEST_CASE("Eval, NaN literals and numerically singular matrices are refused", "[eval]") {
+  const auto run = run_eval(
+      R"({"id":1,"shape":"sphere","transform":[],"ray":{"origin":[0,0,NaN],"direction":[0,0,-1]}})"
+      "\n"
+      R"({"id":2,"shape":"sphere","transform":{"matrix":[[1,1,0,0],[1,1.0000000000001,0,0],[0,0,1,0]]},"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})");
+  REQUIRE(run.results.size() == 2);
+  CHECK_THAT(run.results[0]["error"].get<std::string>(), Catch::Contains("not valid JSON"));
+  CHECK_THAT(run.results[1]["error"].get<std::string>(), Catch::Contains("numerically singular"));
+}
+
+TEST_CASE("Eval, out of the double modes' range: fast and accurate refuse, certified answers", "[eval]") {
+  const std::string line =
+      R"({"id":"far","shape":"sphere","transform":[],"ray":{"origin":[0,0,1e250],"direction":[0,0,-1]}})";
+  for (const char* mode : {"fast", "accurate", "seed", "textbook"}) {
+    std::istringstream in(line);
+    std::ostringstream out;
+    CHECK(cases::eval_stream(in, out, cases::evaluator(mode)) == 1);
+    CHECK_THAT(out.str(), Catch::Contains("beyond 2^240"));
+  }
+  std::istringstream in(line);
+  std::ostringstream out;
+  CHECK(cases::eval_stream(in, out, cases::line_writer("certified")) == 0);
+  const json answer = json::parse(out.str());
+  CHECK(answer["hit"] == true);
+  CHECK(answer["t"] == 1e250 - 1);  // the double nearest 10^250 − 1 is 10^250's
+  CHECK(answer["exact_fallback"] == true);
+}

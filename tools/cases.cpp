@@ -1,6 +1,7 @@
 // Parsing and printing of the JSON-lines case format.
 #include "cases.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <istream>
 #include <ostream>
@@ -203,8 +204,44 @@ std::string dump_line(const nlohmann::ordered_json& value) {
   return value.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
+namespace {
+
+/// Deepest nesting of arrays and objects in a JSON text, brackets inside strings not counted;
+/// stops counting past `limit`. nlohmann's parser and destructor recurse per level, so a line
+/// nested 10⁵ deep would overflow the stack: such lines are refused before parsing.
+int nesting_depth(const std::string& text, int limit) {
+  int depth = 0, deepest = 0;
+  bool in_string = false, escaped = false;
+  for (const char ch : text) {
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (ch == '\\') {
+        escaped = true;
+      } else if (ch == '"') {
+        in_string = false;
+      }
+    } else if (ch == '"') {
+      in_string = true;
+    } else if (ch == '[' || ch == '{') {
+      deepest = std::max(deepest, ++depth);
+      if (deepest > limit) return deepest;
+    } else if (ch == ']' || ch == '}') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+}  // namespace
+
 std::variant<Case, nlohmann::ordered_json> read_case(const std::string& line, long line_number) {
   json id;
+  if (nesting_depth(line, k_max_nesting) > k_max_nesting) {
+    return nlohmann::ordered_json{
+        {"id", id}, {"line", line_number},
+        {"error", "JSON nested deeper than " + std::to_string(k_max_nesting) + " levels (a case needs 4)"}};
+  }
   try {
     const json value = json::parse(line);
     if (value.is_object() && value.contains("id")) id = value["id"];

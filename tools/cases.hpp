@@ -59,6 +59,10 @@ nlohmann::ordered_json answer_json(const nlohmann::json& id, const std::optional
 /// never thrown on. Doubles print in shortest round-trip form.
 std::string dump_line(const nlohmann::ordered_json& value);
 
+/// Deepest nesting of arrays and objects accepted in a case line (a case itself needs 4; the
+/// rest is room for structured ids).
+inline constexpr int k_max_nesting = 64;
+
 /// Parses one input line into a case, or gives the error line to print in its place.
 std::variant<Case, nlohmann::ordered_json> read_case(const std::string& line, long line_number);
 

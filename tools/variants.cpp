@@ -67,6 +67,15 @@ std::optional<Hit> exact(const Case& c) {
 }
 #endif
 
+/// A double-precision kernel variant, refusing cases outside its range (range_error) rather
+/// than answering them wrong.
+Evaluator in_range(std::optional<Hit> (*variant)(const Case&)) {
+  return [variant](const Case& c) {
+    if (const auto error = range_error(c.transform, c.ray)) throw CaseError(*error);
+    return variant(c);
+  };
+}
+
 }  // namespace
 
 std::vector<std::string> variant_names() {
@@ -78,12 +87,12 @@ std::vector<std::string> variant_names() {
 }
 
 Evaluator evaluator(const std::string& name) {
-  if (name == "fast") return fast;
-  if (name == "accurate") return accurate;
+  if (name == "fast") return in_range(fast);
+  if (name == "accurate") return in_range(accurate);
   if (name == "certified") return certified;
-  if (name == "seed") return seed;
+  if (name == "seed") return in_range(seed);
   if (name == "float") return single_precision;
-  if (name == "textbook") return textbook;
+  if (name == "textbook") return in_range(textbook);
 #ifdef RAYFORM_HAVE_REFERENCE
   if (name == "exact") return exact;
 #endif

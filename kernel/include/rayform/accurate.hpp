@@ -245,7 +245,7 @@ std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray
     const Eigen::Matrix3d a = m.world_from_object().topLeftCorner<3, 3>();
     const Eigen::Matrix3d x = m.object_from_world().topLeftCorner<3, 3>();
     const Vector3Pair n = detail::solve_refined(a.transpose(), x.transpose(), {g, Eigen::Vector3d::Zero()});
-    normal = (n.hi + n.lo).normalized();
+    normal = unit_vector(n.hi + n.lo);
   } else {
     normal = normal_to_world(m, g);
   }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "rayform/accurate.hpp"
@@ -170,7 +171,12 @@ template <class Shape>
   if (!e.hit) return answer;
   answer.t_lo = e.t_lo;
   answer.t_hi = e.t_hi;
-  const double t = e.t_nearest;
+  // The correctly rounded t, unless it rounds onto t_min or t_max (an exact t within half an
+  // ulp of either, e.g. below the smallest subnormal above t_min = 0): then the nearest double
+  // inside the open interval, which the bracket [t_lo, t_hi] also holds.
+  double t = e.t_nearest;
+  if (!(t > ray.t_min)) t = std::nextafter(ray.t_min, ray.t_max);
+  if (!(t < ray.t_max)) t = std::nextafter(ray.t_max, ray.t_min);
   const ObjectRayPair r = object_ray_pair(m, ray);
   const Eigen::Vector3d p = (r.origin.hi + r.origin.lo) + t * (r.direction.hi + r.direction.lo);
   answer.hit = Hit{t, at(ray, t), normal_to_world(m, part_normal(instance.shape, e.part, p)), p};

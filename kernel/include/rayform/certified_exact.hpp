@@ -100,7 +100,7 @@ struct ExactAnswer {
 };
 
 /// The largest double ≤ x and the smallest ≥ x for an exact finite x (equal when x is a
-/// double), proved by exact comparisons: a double guess walked a few ulps, else a bisection
+/// double; ±∞ on the side where x is beyond every finite double), proved by exact comparisons: a double guess walked a few ulps, else a bisection
 /// over all doubles (ordered_bits), which cancellation in the guess cannot mislead.
 inline std::pair<double, double> bracket(const Field& field, const Surd& x) {
   const auto side = [&](double y) { return field.compare(x, {rational(y), 0}); };  // sign(x − y)
@@ -117,8 +117,10 @@ inline std::pair<double, double> bracket(const Field& field, const Surd& x) {
       found = true;
     }
   }
+  const double max = std::numeric_limits<double>::max();
+  if (!found && side(max) > 0) return {max, INFINITY};     // beyond every double
+  if (!found && side(-max) < 0) return {-INFINITY, -max};  // below every double
   if (!found) {  // invariant: x ≥ double(low), x < double(high)
-    const double max = std::numeric_limits<double>::max();
     std::int64_t low = ordered_bits(-max), high = ordered_bits(max);
     const auto from_ordered = [](std::int64_t k) {
       const std::int64_t bits = k < 0 ? std::numeric_limits<std::int64_t>::min() - k : k;
@@ -153,7 +155,10 @@ inline ExactAnswer nearest(const Field& field, const std::vector<Crossing>& cros
   answer.part = best->part;
   std::tie(answer.t_lo, answer.t_hi) = bracket(field, best->t);
   answer.t_nearest = answer.t_lo;
-  if (answer.t_lo != answer.t_hi) {
+  if (!std::isfinite(answer.t_lo) || !std::isfinite(answer.t_hi)) {
+    // Beyond the largest double: the finite end is the nearest double that is a number.
+    answer.t_nearest = std::isfinite(answer.t_lo) ? answer.t_lo : answer.t_hi;
+  } else if (answer.t_lo != answer.t_hi) {
     const int side = field.compare(best->t, {(rational(answer.t_lo) + rational(answer.t_hi)) / 2, 0});
     std::uint64_t bits = 0;
     std::memcpy(&bits, &answer.t_lo, sizeof bits);

@@ -1,7 +1,9 @@
 // A canonical primitive placed in the world by a Transform, and the transformed queries on it.
 #pragma once
 
+#include <cmath>
 #include <optional>
+#include <string>
 
 #include "rayform/hit.hpp"
 #include "rayform/object_hit.hpp"
@@ -34,6 +36,19 @@ inline Ray to_object_space(const Transform& transform, const Ray& ray) {
   }
 }
 
+/// n/|n|, also when |n|² would overflow or underflow: outside [2^-1000, 2^1000] the vector is
+/// first scaled by a power of two (exact), so huge and tiny normals still come out unit.
+inline Eigen::Vector3d unit_vector(const Eigen::Vector3d& n) {
+  const double squared = n.squaredNorm();
+  if (squared > 0x1p-1000 && squared < 0x1p1000) return n / std::sqrt(squared);
+  const double largest = n.cwiseAbs().maxCoeff();
+  if (!(largest > 0) || !std::isfinite(largest)) return n / std::sqrt(squared);  // 0 or NaN: NaN
+  // ldexp on each component: 2^-ilogb itself overflows for a subnormal largest component.
+  const int exponent = std::ilogb(largest);
+  const Eigen::Vector3d scaled = n.unaryExpr([exponent](double x) { return std::ldexp(x, -exponent); });
+  return scaled / scaled.norm();
+}
+
 /// An object-space normal taken to world space and normalised. The general rule is the inverse
 /// transpose (M⁻¹)ᵀ·n; when M's linear part is s·Q with Q orthogonal, (M⁻¹)ᵀ = Q/s points the
 /// same way as M = s·Q, so M's own linear part serves and no transpose is read.
@@ -41,14 +56,40 @@ inline Eigen::Vector3d normal_to_world(const Transform& transform, const Eigen::
   switch (transform.kind()) {
     case TransformKind::identity:
     case TransformKind::translation:
-      return normal.normalized();
+      return unit_vector(normal);
     case TransformKind::rigid:
     case TransformKind::similarity:
-      return (transform.world_from_object().topLeftCorner<3, 3>() * normal).normalized();
+      return unit_vector(transform.world_from_object().topLeftCorner<3, 3>() * normal);
     case TransformKind::affine:
       break;
   }
-  return (transform.object_from_world().topLeftCorner<3, 3>().transpose() * normal).normalized();
+  return unit_vector(transform.object_from_world().topLeftCorner<3, 3>().transpose() * normal);
+}
+
+/// The fast and accurate modes' range, in object space: every component of the object-space
+/// origin and direction at most 2^240 in magnitude, and the direction's largest at least
+/// 2^-240. Inside it no intermediate of any primitive's algorithm overflows (the largest, a
+/// squared cross product, stays below 12·2^960), and underflow only drops terms below u times
+/// a term kept. World coordinates and matrix entries may be anything finite (a sphere of
+/// radius 10^300 seen from 10^300 away is inside the range: its object-space ray is not large).
+inline constexpr double k_max_object_coordinate = 0x1p240;
+inline constexpr double k_min_object_direction = 0x1p-240;
+
+/// Why the fast and accurate modes cannot answer `ray` against an object placed by
+/// `transform` (see k_max_object_coordinate), or nothing. The certified mode answers every ray
+/// that ray_error accepts: where doubles overflow its filter cannot decide and rationals do.
+inline std::optional<std::string> range_error(const Transform& transform, const Ray& ray) {
+  const Ray r = to_object_space(transform, ray);
+  const double origin = r.origin.cwiseAbs().maxCoeff(), direction = r.direction.cwiseAbs().maxCoeff();
+  if (!(origin <= k_max_object_coordinate) || !(direction <= k_max_object_coordinate)) {
+    return "the object-space ray has a coordinate beyond 2^240 (the fast and accurate modes' range; "
+           "the certified mode answers it)";
+  }
+  if (!(direction >= k_min_object_direction)) {
+    return "the object-space direction is below 2^-240 in every component (the fast and accurate "
+           "modes' range; the certified mode answers it)";
+  }
+  return std::nullopt;
 }
 
 /// World space: the closest hit of `ray` with the instance in (t_min, t_max), with its unit

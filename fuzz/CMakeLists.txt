@@ -1,0 +1,23 @@
+# libFuzzer targets (Clang only). CTest runs each for RAYFORM_FUZZ_SECONDS on a scratch corpus
+# seeded from fuzz/corpus/<target>; label `fuzz`. A longer run by hand:
+#   build-asan/bin/fuzz_kernel -max_total_time=600 fuzz/corpus/kernel
+set(RAYFORM_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs under CTest")
+
+function(rayform_add_fuzzer name corpus)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE rayform_build_settings)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:${name}> -DSEEDS=${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name}-corpus -DSECONDS=${RAYFORM_FUZZ_SECONDS}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS fuzz WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+rayform_add_fuzzer(fuzz_kernel kernel fuzz_kernel.cpp)
+target_link_libraries(fuzz_kernel PRIVATE rayform::certified)
+if(TARGET rayform_cases)
+  rayform_add_fuzzer(fuzz_cases cases fuzz_cases.cpp)
+  target_link_libraries(fuzz_cases PRIVATE rayform_cases)
+endif()

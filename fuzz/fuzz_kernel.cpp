@@ -1,0 +1,104 @@
+// libFuzzer target: the kernel on arbitrary bit patterns in the matrix and the ray, every
+// primitive and mode. Invariants on every ray ray_error accepts and every matrix from_matrix
+// accepts: no crash; for the fast and accurate modes inside their range (range_error), a hit's
+// t is finite and inside (t_min, t_max), its normal unit, and occluded agrees with intersect;
+// the certified mode, on every such input, returns t with t_lo ≤ t ≤ t_hi inside (t_min, t_max),
+// and when its filter decided, exactly the fast kernel's hit.
+#include <fuzzer/FuzzedDataProvider.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "rayform/certified.hpp"
+#include "rayform/rayform.hpp"
+
+using namespace rayform;
+
+namespace {
+
+[[noreturn]] void fail(const char* what, const Ray& ray) {
+  std::fprintf(stderr, "fuzz_kernel invariant broken: %s\nray origin %.17g %.17g %.17g direction %.17g %.17g %.17g (%.17g, %.17g)\n",
+               what, ray.origin.x(), ray.origin.y(), ray.origin.z(), ray.direction.x(), ray.direction.y(),
+               ray.direction.z(), ray.t_min, ray.t_max);
+  std::abort();
+}
+
+void check_hit(const std::optional<Hit>& hit, const Ray& ray) {
+  if (!hit) return;
+  if (!std::isfinite(hit->t)) fail("t is not finite", ray);
+  if (!(hit->t > ray.t_min && hit->t < ray.t_max)) fail("t outside (t_min, t_max)", ray);
+  // A unit vector rounded: |‖n‖ − 1| within a few u.
+  if (!(std::abs(hit->normal.norm() - 1) <= 8 * unit_roundoff<double>)) fail("the normal is not unit", ray);
+}
+
+template <class Shape>
+void check(const Shape& shape, const Transform& m, const Ray& ray) {
+  const Instance<Shape> instance{shape, m};
+  const std::optional<Hit> fast = intersect(instance, ray);
+  const bool blocked = occluded(instance, ray);
+  if (!range_error(m, ray)) {
+    check_hit(fast, ray);
+    if (blocked != fast.has_value()) fail("occluded differs from intersect", ray);
+    check_hit(intersect_accurate(instance, ray), ray);
+  }
+  const CertifiedAnswer certified = intersect_certified(certify(instance), ray);
+  if (certified.hit) {
+    const double t = certified.hit->t;
+    if (!(certified.t_lo <= t && t <= certified.t_hi)) fail("certified t outside its enclosure", ray);
+    if (!(t > ray.t_min && t < ray.t_max)) {
+      std::fprintf(stderr, "%s: t %.17g in [%.17g, %.17g], fallback %d\n", Shape::name, t, certified.t_lo,
+                   certified.t_hi, int(certified.exact_fallback));
+      fail("certified t outside (t_min, t_max)", ray);
+    }
+  }
+  if (!certified.exact_fallback) {
+    if (certified.hit.has_value() != fast.has_value()) fail("certified decided otherwise than fast", ray);
+    if (fast && !(certified.hit->t == fast->t)) fail("certified's decided t is not fast's", ray);
+  }
+}
+
+Mesh octahedron() {
+  std::vector<Eigen::Vector3d> v{{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  std::vector<Mesh::Face> f{{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  return Mesh(std::move(v), std::move(f));
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  FuzzedDataProvider input(data, size);
+  const auto number = [&] {
+    double x = 0;
+    const auto bytes = input.ConsumeBytes<std::uint8_t>(sizeof x);
+    if (!bytes.empty()) std::memcpy(&x, bytes.data(), bytes.size());
+    return x;
+  };
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 4; ++j) matrix(i, j) = number();
+  }
+  Ray ray;
+  for (int i = 0; i < 3; ++i) ray.origin[i] = number();
+  for (int i = 0; i < 3; ++i) ray.direction[i] = number();
+  if (input.ConsumeBool()) ray.t_min = number();
+  if (input.ConsumeBool()) ray.t_max = number();
+  if (ray_error(ray)) return 0;
+  Transform m;
+  try {
+    m = Transform::from_matrix(matrix);
+  } catch (const InvalidTransform&) {
+    return 0;
+  }
+  static const Mesh mesh = octahedron();
+  check(Sphere{}, m, ray);
+  check(Plane{}, m, ray);
+  check(Disk{}, m, ray);
+  check(Box{}, m, ray);
+  check(Cylinder{}, m, ray);
+  check(Cone{}, m, ray);
+  check(mesh, m, ray);
+  return 0;
+}

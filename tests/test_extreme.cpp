@@ -1,0 +1,131 @@
+// Extreme magnitudes, per primitive and mode: answered right where the computation can be
+// scaled or stays in range, refused (fast, accurate) or decided by rationals (certified) where
+// it cannot. docs/input.md states the same, case by case.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "check.hpp"
+#include "rayform/certified.hpp"
+#include "suites.hpp"
+
+using namespace rayform;
+
+namespace {
+
+/// Every primitive, each seen along a line that crosses it transversally: from (0.25, 0.2, 5)
+/// straight down in object space (the mesh is the suites' octahedron).
+std::vector<cases::AnyShape> shapes() {
+  return {Sphere{}, Plane{}, Disk{}, Box{}, Cylinder{}, Cone{}, cases::octahedron()};
+}
+
+struct Answers {
+  std::optional<Hit> fast, accurate;
+  CertifiedAnswer certified;
+  reference::Answer exact;
+};
+
+Answers answer(const cases::AnyShape& shape, const Transform& m, const Ray& ray) {
+  return std::visit(
+      [&](const auto& s) {
+        const Instance instance{s, m};
+        return Answers{intersect(instance, ray), intersect_accurate(instance, ray),
+                       intersect_certified(certify(instance), ray), cases::exact_answer({nullptr, shape, m, ray})};
+      },
+      shape);
+}
+
+/// t within a relative 64u of the exact t (these rays are far from tangency and from every
+/// edge: the first-order bound of fast_bounds.hpp is a few u here) and a unit normal within
+/// 10⁻¹² rad of the exact one.
+void require_right(const std::optional<Hit>& hit, const reference::Answer& exact) {
+  REQUIRE(hit.has_value() == exact.hit.has_value());
+  if (!hit) return;
+  const double t = exact.hit->rounded.t;
+  CHECK(std::abs(hit->t - t) <= 64 * unit_roundoff<double> * std::abs(t));
+  CHECK(std::abs(hit->normal.norm() - 1) <= 4 * unit_roundoff<double>);
+  const auto comparison = cases::compare(hit, exact);
+  REQUIRE(comparison.normal_radians.has_value());
+  CHECK(*comparison.normal_radians <= 1e-12);
+}
+
+}  // namespace
+
+TEST_CASE("Extreme, objects of size 1e±300 seen from as far: every mode answers right", "[extreme][reference]") {
+  for (const double size : {1e-300, 1e300, 1e-307}) {
+    const Transform m = Transform::translate({3 * size, -2 * size, size}) * Transform::rotate_z_degrees(30) *
+                        Transform::scale({size, 2 * size, size});
+    const Eigen::Vector3d target = m.world_from_object().topLeftCorner<3, 3>() * Eigen::Vector3d(0.25, 0.2, 0) +
+                                   m.world_from_object().topRightCorner<3, 1>();
+    const Ray ray{target + Eigen::Vector3d(0, 0, 5 * size), Eigen::Vector3d(0, 0, -size)};
+    for (const cases::AnyShape& shape : shapes()) {
+      CAPTURE(size, cases::shape_name(shape));
+      REQUIRE_FALSE(range_error(m, ray).has_value());
+      const Answers a = answer(shape, m, ray);
+      REQUIRE(a.exact.hit.has_value());
+      require_right(a.fast, a.exact);
+      require_right(a.accurate, a.exact);
+      require_right(a.certified.hit, a.exact);
+      CHECK(a.certified.t_lo <= a.exact.hit->t_floor);
+      CHECK(a.certified.t_hi >= a.exact.hit->t_ceil);
+    }
+  }
+}
+
+TEST_CASE("Extreme, a transform whose inverse would overflow is refused when it is built", "[extreme]") {
+  // A subnormal scale's reciprocal, or a matrix inverse's entries, beyond double: no mode
+  // could take a ray to object space, so the transform itself is refused.
+  CHECK_THROWS_AS(Transform::scale({0x1p-1060, 1, 1}), InvalidTransform);
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix.topLeftCorner<3, 3>() *= 0x1p-1060;
+  CHECK_THROWS_AS(Transform::from_matrix(matrix), InvalidTransform);
+}
+
+TEST_CASE("Extreme, out of the double modes' range: fast and accurate refuse, certified decides", "[extreme][reference]") {
+  struct Setting {
+    const char* what;
+    Transform m;
+    Ray ray;
+  };
+  const Setting settings[] = {
+      // Object-space origin 10^250 units away, the line through the object.
+      {"far origin", Transform::scale({1, 2, 3}), Ray{{0.25, 0.4, 1e250}, {0, 0, -1}}},
+      // A direction below 2^-240 in every object-space component.
+      {"tiny direction", Transform::translate({0, 0, -1}), Ray{{0.25, 0.2, 4}, {0, 0, -1e-300}}},
+      // A subnormal direction: the exact t is beyond the largest double for every primitive.
+      {"subnormal direction", Transform(), Ray{{0.25, 0.2, 4}, {0, 0, -0x1p-1070}}},
+      // A matrix whose inverse maps a moderate world ray far out of range.
+      {"huge inverse", Transform::scale({1e-200, 1e-200, 1e-200}), Ray{{0.25e-200, 0.2e-200, 1e100}, {0, 0, -1e-200}}},
+  };
+  for (const Setting& s : settings) {
+    CAPTURE(s.what);
+    const auto refusal = range_error(s.m, s.ray);
+    REQUIRE(refusal.has_value());
+    for (const cases::AnyShape& shape : shapes()) {
+      CAPTURE(cases::shape_name(shape));
+      const Answers a = answer(shape, s.m, s.ray);
+      REQUIRE(a.exact.hit.has_value());  // each is a true hit, far from tangency
+      REQUIRE(a.certified.hit.has_value());
+      CHECK(a.certified.t_lo <= a.exact.hit->t_floor);
+      CHECK(a.certified.t_hi >= a.exact.hit->t_ceil);
+      CHECK(a.certified.hit->t > s.ray.t_min);
+    }
+  }
+}
+
+TEST_CASE("Extreme, subnormal components beside normal ones are answered right", "[extreme][reference]") {
+  // A direction and a matrix with subnormal entries: the products they make underflow, and
+  // only drop terms far below u times those kept.
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix(0, 1) = 0x1p-1060;
+  matrix(2, 0) = -0x1p-1070;
+  const Transform m = Transform::from_matrix(matrix);
+  const Ray ray{{0.25, 0.2, 5}, {0x1p-1065, -0x1p-1074, -1}};
+  for (const cases::AnyShape& shape : shapes()) {
+    CAPTURE(cases::shape_name(shape));
+    REQUIRE_FALSE(range_error(m, ray).has_value());
+    const Answers a = answer(shape, m, ray);
+    require_right(a.fast, a.exact);
+    require_right(a.accurate, a.exact);
+    require_right(a.certified.hit, a.exact);
+  }
+}
