@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev      # the rayform tool
   catch2 librapidcheck-dev libbenchmark-dev       # tests, properties, benchmarks
   libtbb-dev
+  libembree-dev                                   # Embree 3, the peer in the report and bench
   gnuplot-nox                                     # the report's plots
   clang-14 libclang-rt-14-dev llvm-14             # the asan-ubsan preset: sanitizers, libFuzzer, symbolizer
 )

@@ -16,5 +16,16 @@ if(TARGET rayform_reference)
   target_compile_definitions(rayform_cases PUBLIC RAYFORM_HAVE_REFERENCE)
 endif()
 
+# Embree 3, a peer in the report and the benchmark, when it is installed (libembree-dev).
+find_package(embree 3 QUIET)
+if(embree_FOUND)
+  target_sources(rayform_cases PRIVATE embree_peer.cpp)
+  target_link_libraries(rayform_cases PRIVATE embree)
+  target_compile_definitions(rayform_cases PUBLIC RAYFORM_HAVE_EMBREE)
+  message(STATUS "rayform: Embree ${embree_VERSION} found: the embree peer is built")
+else()
+  message(STATUS "rayform: Embree 3 not found: no embree peer in the report and bench")
+endif()
+
 add_executable(rayform main.cpp)
 target_link_libraries(rayform PRIVATE rayform_cases CLI11::CLI11 rayform_build_settings)

@@ -11,6 +11,9 @@
 #include <stdexcept>
 
 #include "parallel.hpp"
+#ifdef RAYFORM_HAVE_EMBREE
+#include "embree_peer.hpp"
+#endif
 #include "rayform/baselines.hpp"
 #include "rayform/certified.hpp"
 #include "suites.hpp"
@@ -139,6 +142,24 @@ std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
                      return sink;
                    }});
   }
+#ifdef RAYFORM_HAVE_EMBREE
+  if (embree_has(AnyShape(shape))) {
+    // Embree 3: one prebuilt scene per case (an instance of the unit object under the case's
+    // transform), rtcIntersect1 / rtcOccluded1 on one core.
+    auto scenes = std::make_shared<std::vector<EmbreeScene>>();
+    for (const Case& c : cases) scenes->emplace_back(c.shape, c.transform);
+    out.push_back({"embree", "intersect", [=] {
+                     double sink = 0;
+                     for (std::size_t i = 0; i < rays->size(); ++i) sink += sum_hits((*scenes)[i].intersect((*rays)[i]));
+                     return sink;
+                   }});
+    out.push_back({"embree", "occluded", [=] {
+                     double sink = 0;
+                     for (std::size_t i = 0; i < rays->size(); ++i) sink += (*scenes)[i].occluded((*rays)[i]);
+                     return sink;
+                   }});
+  }
+#endif
   return out;
 }
 

@@ -9,6 +9,9 @@
 #ifdef RAYFORM_HAVE_REFERENCE
 #include "rayform/reference/reference.hpp"
 #endif
+#ifdef RAYFORM_HAVE_EMBREE
+#include "embree_peer.hpp"
+#endif
 
 namespace rayform::cases {
 namespace {
@@ -58,6 +61,11 @@ std::optional<Hit> textbook(const Case& c) {
   return baseline::intersect_textbook(Instance<Sphere>{Sphere{}, c.transform}, c.ray);
 }
 
+#ifdef RAYFORM_HAVE_EMBREE
+/// One scene per case (the report evaluates each case once per timing pass).
+std::optional<Hit> embree(const Case& c) { return EmbreeScene(c.shape, c.transform).intersect(c.ray); }
+#endif
+
 #ifdef RAYFORM_HAVE_REFERENCE
 std::optional<Hit> exact(const Case& c) {
   const auto answer = std::visit(
@@ -80,6 +88,9 @@ Evaluator in_range(std::optional<Hit> (*variant)(const Case&)) {
 
 std::vector<std::string> variant_names() {
   std::vector<std::string> names{"fast", "accurate", "certified", "float", "textbook", "seed"};
+#ifdef RAYFORM_HAVE_EMBREE
+  names.push_back("embree");
+#endif
 #ifdef RAYFORM_HAVE_REFERENCE
   names.push_back("exact");
 #endif
@@ -93,6 +104,9 @@ Evaluator evaluator(const std::string& name) {
   if (name == "seed") return in_range(seed);
   if (name == "float") return single_precision;
   if (name == "textbook") return in_range(textbook);
+#ifdef RAYFORM_HAVE_EMBREE
+  if (name == "embree") return embree;
+#endif
 #ifdef RAYFORM_HAVE_REFERENCE
   if (name == "exact") return exact;
 #endif

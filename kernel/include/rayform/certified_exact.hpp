@@ -104,8 +104,11 @@ struct ExactAnswer {
 /// over all doubles (ordered_bits), which cancellation in the guess cannot mislead.
 inline std::pair<double, double> bracket(const Field& field, const Surd& x) {
   const auto side = [&](double y) { return field.compare(x, {rational(y), 0}); };  // sign(x − y)
-  double guess = static_cast<double>(x.p);
-  if (!x.s.is_zero()) guess += static_cast<double>(x.s) * std::sqrt(static_cast<double>(field.d));
+  // The guess in long double, whose range holds the squares of doubles: with double, p, s or
+  // D beyond 10^308 overflow and leave only the bisection (seconds on such inputs).
+  long double estimate = x.p.convert_to<long double>();
+  if (!x.s.is_zero()) estimate += x.s.convert_to<long double>() * std::sqrt(field.d.convert_to<long double>());
+  const double guess = static_cast<double>(estimate);
   double lo = std::isfinite(guess) ? guess : 0;
   bool found = false;
   for (int step = 0; step < 8 && !found; ++step) {

@@ -1,0 +1,154 @@
+// Embree 3 as a peer (see embree_peer.hpp).
+#include "embree_peer.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <array>
+#include <limits>
+#include <stdexcept>
+
+namespace rayform::cases {
+namespace {
+
+/// One device for the process, single-threaded: the timings compare one core with one core.
+RTCDevice device() {
+  static const RTCDevice d = [] {
+    const RTCDevice created = rtcNewDevice("threads=1");
+    if (!created) throw std::runtime_error("Embree: rtcNewDevice failed");
+    return created;
+  }();
+  return d;
+}
+
+void add_triangles(RTCScene scene, const std::vector<Eigen::Vector3d>& vertices, const std::vector<Mesh::Face>& faces) {
+  const RTCGeometry g = rtcNewGeometry(device(), RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), vertices.size()));
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    for (int k = 0; k < 3; ++k) v[3 * i + static_cast<std::size_t>(k)] = static_cast<float>(vertices[i][k]);
+  }
+  auto* f = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), faces.size()));
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    for (std::size_t k = 0; k < 3; ++k) f[3 * i + k] = faces[i][k];
+  }
+  rtcCommitGeometry(g);
+  rtcAttachGeometry(scene, g);
+  rtcReleaseGeometry(g);
+}
+
+/// A point primitive (sphere or oriented disc) of radius 1 at the origin.
+void add_point(RTCScene scene, RTCGeometryType type) {
+  const RTCGeometry g = rtcNewGeometry(device(), type);
+  auto* p = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+  p[0] = p[1] = p[2] = 0;
+  p[3] = 1;
+  if (type == RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT) {
+    auto* n = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 1));
+    n[0] = n[1] = 0;
+    n[2] = 1;
+  }
+  rtcCommitGeometry(g);
+  rtcAttachGeometry(scene, g);
+  rtcReleaseGeometry(g);
+}
+
+/// The cube [-1, 1]³ as 12 triangles wound counter-clockwise seen from outside.
+void add_box(RTCScene scene) {
+  std::vector<Eigen::Vector3d> v;
+  for (int i = 0; i < 8; ++i) v.emplace_back(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1);
+  const std::vector<Mesh::Face> faces{{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                                      {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  add_triangles(scene, v, faces);
+}
+
+RTCRay embree_ray(const Ray& ray) {
+  RTCRay r{};
+  r.org_x = static_cast<float>(ray.origin.x());
+  r.org_y = static_cast<float>(ray.origin.y());
+  r.org_z = static_cast<float>(ray.origin.z());
+  r.dir_x = static_cast<float>(ray.direction.x());
+  r.dir_y = static_cast<float>(ray.direction.y());
+  r.dir_z = static_cast<float>(ray.direction.z());
+  r.tnear = static_cast<float>(ray.t_min);
+  r.tfar = static_cast<float>(ray.t_max);
+  r.mask = std::numeric_limits<unsigned>::max();
+  return r;
+}
+
+}  // namespace
+
+struct EmbreeScene::State {
+  RTCScene child = nullptr, top = nullptr;
+  Transform transform;
+
+  ~State() {
+    if (top) rtcReleaseScene(top);
+    if (child) rtcReleaseScene(child);
+  }
+};
+
+bool embree_has(const AnyShape& shape) {
+  return std::holds_alternative<Sphere>(shape) || std::holds_alternative<Disk>(shape) ||
+         std::holds_alternative<Box>(shape) || std::holds_alternative<Mesh>(shape);
+}
+
+EmbreeScene::EmbreeScene(const AnyShape& shape, const Transform& transform) : state_(std::make_unique<State>()) {
+  if (!embree_has(shape)) throw CaseError("the embree peer has no " + shape_name(shape) + " (Embree 3 has no such primitive)");
+  State& s = *state_;
+  s.transform = transform;
+  s.child = rtcNewScene(device());
+  if (std::holds_alternative<Sphere>(shape)) add_point(s.child, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+  if (std::holds_alternative<Disk>(shape)) add_point(s.child, RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
+  if (std::holds_alternative<Box>(shape)) add_box(s.child);
+  if (const auto* mesh = std::get_if<Mesh>(&shape)) add_triangles(s.child, mesh->vertices(), mesh->faces());
+  rtcCommitScene(s.child);
+
+  const RTCGeometry instance = rtcNewGeometry(device(), RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(instance, s.child);
+  std::array<float, 12> columns{};  // 3x4 column major: the linear part's columns, then the translation
+  const Eigen::Matrix4d& f = transform.world_from_object();
+  for (int j = 0; j < 4; ++j) {
+    for (int i = 0; i < 3; ++i) columns[static_cast<std::size_t>(3 * j + i)] = static_cast<float>(f(i, j));
+  }
+  rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, columns.data());
+  rtcCommitGeometry(instance);
+  s.top = rtcNewScene(device());
+  rtcAttachGeometry(s.top, instance);
+  rtcReleaseGeometry(instance);
+  rtcCommitScene(s.top);
+  if (rtcGetDeviceError(device()) != RTC_ERROR_NONE) throw CaseError("Embree could not build the scene");
+}
+
+EmbreeScene::~EmbreeScene() = default;
+EmbreeScene::EmbreeScene(EmbreeScene&&) noexcept = default;
+EmbreeScene& EmbreeScene::operator=(EmbreeScene&&) noexcept = default;
+
+std::optional<Hit> EmbreeScene::intersect(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh{};
+  rh.ray = embree_ray(ray);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(state_->top, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  const double t = rh.ray.tfar;
+  // Embree reports an instance hit's Ng in the instanced (object) space; a triangle's is
+  // (b − a) × (c − a), as rayform's, and its sphere and disc normals point outward and +z.
+  const Eigen::Vector3d ng(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+  const Transform& m = state_->transform;
+  const Eigen::Vector3d object_point = m.object_from_world().topLeftCorner<3, 3>() * (ray.origin + t * ray.direction) +
+                                       m.object_from_world().topRightCorner<3, 1>();
+  return Hit{t, ray.origin + t * ray.direction, normal_to_world(m, ng), object_point};
+}
+
+bool EmbreeScene::occluded(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay r = embree_ray(ray);
+  rtcOccluded1(state_->top, &context, &r);
+  return r.tfar == -std::numeric_limits<float>::infinity();
+}
+
+}  // namespace rayform::cases
