@@ -22,3 +22,12 @@ if(Boost_FOUND)
   set_target_properties(rayform_certified PROPERTIES EXPORT_NAME certified)
   target_link_libraries(rayform_certified INTERFACE rayform_kernel Boost::headers)
 endif()
+
+# Parallel batches need oneTBB; a target of their own, like certified.
+find_package(TBB QUIET)
+if(TBB_FOUND)
+  add_library(rayform_parallel INTERFACE)
+  add_library(rayform::parallel ALIAS rayform_parallel)
+  set_target_properties(rayform_parallel PROPERTIES EXPORT_NAME parallel)
+  target_link_libraries(rayform_parallel INTERFACE rayform_kernel TBB::tbb)
+endif()

@@ -7,9 +7,14 @@ if(NOT status EQUAL 0)
 endif()
 string(JSON rows LENGTH "${json}" results)
 # The box has fast (intersect, occluded), accurate, certified and seed (intersect) and float
-# (intersect, occluded): 7 tasks for each of the 5 transform kinds.
-if(NOT rows EQUAL 35)
-  message(FATAL_ERROR "expected 35 rows, got ${rows}")
+# (intersect, occluded): 7 tasks for each of the 5 transform kinds; with Embree also its
+# intersect and occluded: 9.
+set(expected 35)
+if(EMBREE)
+  set(expected 45)
+endif()
+if(NOT rows EQUAL expected)
+  message(FATAL_ERROR "expected ${expected} rows, got ${rows}")
 endif()
 math(EXPR last "${rows} - 1")
 set(kinds "")
@@ -26,7 +31,7 @@ foreach(i RANGE ${last})
   # Half the rays hit and half miss with a margin of 0.1: no double variant may get one wrong.
   string(JSON variant GET "${json}" results ${i} variant)
   string(JSON wrong GET "${json}" results ${i} hit_miss_wrong)
-  if(NOT variant STREQUAL "float" AND NOT wrong EQUAL 0)
+  if(NOT variant STREQUAL "float" AND NOT variant STREQUAL "embree" AND NOT wrong EQUAL 0)
     message(FATAL_ERROR "row ${i} (${variant}) has ${wrong} hit/miss errors on benign rays")
   endif()
 endforeach()

@@ -14,9 +14,14 @@ endforeach()
 file(READ "${out}/report.json" json)
 string(JSON rows LENGTH "${json}" variants)
 # 7 primitives × the fast, accurate, certified, float, textbook and seed variants where they
-# apply: textbook is for spheres only and float has no mesh intersector: 7·4 + 6 + 1 = 35.
-if(NOT rows EQUAL 35)
-  message(FATAL_ERROR "expected 35 rows, got ${rows}")
+# apply: textbook is for spheres only and float has no mesh intersector: 7·4 + 6 + 1 = 35;
+# with Embree, its rows for the sphere, disk, box and mesh: 39.
+set(expected 35)
+if(EMBREE)
+  set(expected 39)
+endif()
+if(NOT rows EQUAL expected)
+  message(FATAL_ERROR "expected ${expected} rows, got ${rows}")
 endif()
 foreach(key primitive family variant cases hit_miss_wrong wrong_root normal_rad_max ns_per_case)
   string(JSON value GET "${json}" variants 0 ${key})

@@ -16,6 +16,8 @@
 #endif
 #include "rayform/baselines.hpp"
 #include "rayform/certified.hpp"
+#include "rayform/parallel.hpp"
+#include "rayform/scene.hpp"
 #include "suites.hpp"
 #include "variants.hpp"
 
@@ -169,6 +171,7 @@ struct Result {
   double ns_per_ray = 0;
   Summary error;  ///< intersect: the full comparison; occluded: hit/miss only
   std::size_t rounds = 0;
+  std::string scene;  ///< for scene rows: its name (errors then against rayform's brute force)
 };
 
 double median(std::vector<double> x) {
@@ -222,7 +225,7 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const auto group_tasks = std::visit([&](const auto& shape) { return tasks(shape, groups[g]); }, groups[g].front().shape);
     for (const Task& t : group_tasks) {
-      Result r{primitive, t.variant, t.query, to_string(k_kinds[g]), 0, {}, 0};
+      Result r{primitive, t.variant, t.query, to_string(k_kinds[g]), 0, {}, 0, {}};
       const Evaluator evaluate = evaluator(t.variant);
       for (std::size_t i = 0; i < groups[g].size(); ++i) {
         const reference::Answer& answer = exact[g * options.rays + i];
@@ -246,12 +249,154 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
   return results;
 }
 
+
+/// A benchmark scene: objects spread through the cube [-100, 100]³ (per-axis scales 10^±0.3,
+/// any rotation), and rays from 300 away aimed at random points of the cube.
+struct BenchScene {
+  std::string name;
+  std::vector<std::pair<AnyShape, Transform>> objects;
+  std::vector<Ray> rays;
+};
+
+BenchScene bench_scene(const std::string& name, bool mixed, std::size_t count, std::size_t rays, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(-1, 1), angle(-180, 180);
+  BenchScene s{name, {}, {}};
+  const Mesh mesh = octahedron();
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto scale = [&] { return std::pow(10.0, 0.3 * unit(rng)); };
+    const Transform m = Transform::translate({100 * unit(rng), 100 * unit(rng), 100 * unit(rng)}) *
+                        Transform::rotate_z_degrees(angle(rng)) * Transform::rotate_y_degrees(angle(rng)) *
+                        Transform::rotate_x_degrees(angle(rng)) * Transform::scale({scale(), scale(), scale()});
+    AnyShape shape = Sphere{};
+    if (mixed) {
+      switch (i % 6) {
+        case 1: shape = Disk{}; break;
+        case 2: shape = Box{}; break;
+        case 3: shape = Cylinder{}; break;
+        case 4: shape = Cone{}; break;
+        case 5: shape = mesh; break;
+        default: break;
+      }
+    }
+    s.objects.emplace_back(std::move(shape), m);
+  }
+  for (std::size_t i = 0; i < rays; ++i) {
+    Eigen::Vector3d from(unit(rng), unit(rng), unit(rng));
+    if (from.isZero(0)) from = Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d origin = 300 * from.normalized();
+    const Eigen::Vector3d target(100 * unit(rng), 100 * unit(rng), 100 * unit(rng));
+    s.rays.push_back(Ray{origin, target - origin});
+  }
+  return s;
+}
+
+std::vector<Result> bench_scenes(const BenchOptions& options, std::mt19937_64& rng) {
+  std::vector<BenchScene> scenes;
+  scenes.push_back(bench_scene("spheres-10000", false, 10000, options.rays, rng));
+  scenes.push_back(bench_scene("mixed-10000", true, 10000, options.rays, rng));
+  std::vector<std::pair<std::size_t, Task>> all;
+  std::vector<Result> results;
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    const BenchScene& bs = scenes[k];
+    auto scene = std::make_shared<Scene>();
+    for (const auto& [shape, m] : bs.objects) {
+      std::visit([&, &m = m](const auto& s) { scene->add(Instance{s, m}); }, shape);
+    }
+    scene->build();
+    auto rays = std::make_shared<std::vector<Ray>>(bs.rays);
+    // Brute force over the objects: what the BVH must equal, and what Embree is held against.
+    std::vector<std::optional<SceneHit>> truth;
+    for (const Ray& r : *rays) truth.push_back(scene->intersect_brute_force(r));
+    const auto add = [&](const std::string& variant, const std::string& query, std::function<double()> run,
+                         const std::function<std::optional<Hit>(std::size_t)>& answer) {
+      Result r{bs.name == "spheres-10000" ? "sphere" : "mixed", variant, query, "affine", 0, {}, 0, bs.name};
+      for (std::size_t i = 0; i < rays->size(); ++i) {
+        const std::optional<Hit> hit = answer(i);
+        Comparison c;
+        c.hit_miss_wrong = hit.has_value() != truth[i].has_value();
+        if (hit && truth[i] && query == "intersect") c.t_ulp = ulp_distance(hit->t, truth[i]->hit.t);
+        r.error.add(c);
+      }
+      results.push_back(std::move(r));
+      all.emplace_back(k, Task{variant, query, std::move(run)});
+    };
+    const auto sum_hit = [](const std::optional<SceneHit>& h) { return h ? h->hit.t : 0.0; };
+    add("rayform", "intersect",
+        [=] {
+          double sink = 0;
+          for (const Ray& r : *rays) sink += sum_hit(scene->intersect_built(r));
+          return sink;
+        },
+        [&](std::size_t i) -> std::optional<Hit> {
+          const auto h = scene->intersect_built((*rays)[i]);
+          return h ? std::optional<Hit>(h->hit) : std::nullopt;
+        });
+    // The same batch on every core (TBB), the wall-clock time per ray.
+    add("rayform-tbb", "intersect",
+        [=] {
+          double sink = 0;
+          for (const auto& h : intersect_parallel(*scene, *rays)) sink += sum_hit(h);
+          return sink;
+        },
+        [&](std::size_t i) -> std::optional<Hit> {
+          const auto h = scene->intersect_built((*rays)[i]);
+          return h ? std::optional<Hit>(h->hit) : std::nullopt;
+        });
+    add("rayform", "occluded",
+        [=] {
+          double sink = 0;
+          for (const Ray& r : *rays) sink += scene->occluded_built(r);
+          return sink;
+        },
+        [&](std::size_t i) -> std::optional<Hit> {
+          return scene->occluded_built((*rays)[i]) ? std::optional<Hit>(Hit{}) : std::nullopt;
+        });
+#ifdef RAYFORM_HAVE_EMBREE
+    const bool embree_can = std::all_of(bs.objects.begin(), bs.objects.end(), [](const auto& o) { return embree_has(o.first); });
+    if (embree_can) {
+      auto embree = std::make_shared<EmbreeInstances>(bs.objects);
+      add("embree", "intersect",
+          [=] {
+            double sink = 0;
+            for (const Ray& r : *rays) {
+              const auto h = embree->intersect(r);
+              sink += h ? h->hit.t : 0.0;
+            }
+            return sink;
+          },
+          [&](std::size_t i) -> std::optional<Hit> {
+            const auto h = embree->intersect((*rays)[i]);
+            return h ? std::optional<Hit>(h->hit) : std::nullopt;
+          });
+      add("embree", "occluded",
+          [=] {
+            double sink = 0;
+            for (const Ray& r : *rays) sink += embree->occluded(r);
+            return sink;
+          },
+          [&](std::size_t i) -> std::optional<Hit> {
+            return embree->occluded((*rays)[i]) ? std::optional<Hit>(Hit{}) : std::nullopt;
+          });
+    }
+#endif
+  }
+  std::size_t rounds = 0;
+  const std::vector<double> medians = time_tasks(all, options.rays, options.seconds, rounds, rng);
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    results[k].ns_per_ray = medians[k];
+    results[k].rounds = rounds;
+  }
+  return results;
+}
+
 }  // namespace
 
 void run_bench(const BenchOptions& options, std::ostream& out) {
   std::vector<std::string> primitives;
+  const bool scenes = options.primitive == "all" || options.primitive == "scenes";
   if (options.primitive == "all") {
     primitives = shape_names();
+  } else if (options.primitive == "scenes") {
   } else {
     const auto& names = shape_names();
     if (std::find(names.begin(), names.end(), options.primitive) == names.end()) {
@@ -264,6 +409,9 @@ void run_bench(const BenchOptions& options, std::ostream& out) {
   for (const std::string& p : primitives) {
     for (Result& r : bench_primitive(p, options, rng)) results.push_back(std::move(r));
   }
+  if (scenes) {
+    for (Result& r : bench_scenes(options, rng)) results.push_back(std::move(r));
+  }
   if (options.json) {
     nlohmann::ordered_json json;
     json["rays"] = options.rays;
@@ -272,6 +420,7 @@ void run_bench(const BenchOptions& options, std::ostream& out) {
       nlohmann::ordered_json row{{"primitive", r.primitive}, {"variant", r.variant}, {"query", r.query},
                                  {"transform", r.transform}, {"ns_per_ray", r.ns_per_ray},
                                  {"hit_miss_wrong", r.error.hit_miss_wrong}, {"rounds", r.rounds}};
+      if (!r.scene.empty()) row["scene"] = r.scene;
       if (r.query == "intersect") {
         row["wrong_root"] = r.error.wrong_root;
         row["t_ulp_median"] = r.error.t_ulp_quantile(0.5);
@@ -286,10 +435,15 @@ void run_bench(const BenchOptions& options, std::ostream& out) {
   fmt::print(out, "{} rays per primitive and transform kind (half hit, half miss); median ns per ray over "
                   "interleaved rounds, one core; errors against the exact reference on the same rays\n\n",
              options.rays);
-  fmt::print(out, "{:<10}{:<12}{:<10}{:<10}{:>9}{:>9}{:>15}{:>8}\n", "primitive", "transform", "variant", "query",
+  fmt::print(out, "{:<10}{:<12}{:<12}{:<10}{:>9}{:>9}{:>15}{:>8}\n", "primitive", "transform", "variant", "query",
              "ns/ray", "hit/miss", "t ulp p99", "rounds");
   for (const Result& r : results) {
-    fmt::print(out, "{:<10}{:<12}{:<10}{:<10}{:>9.1f}{:>9}{:>15}{:>8}\n", r.primitive, r.transform, r.variant, r.query,
+    if (!r.scene.empty() && (&r == &results.front() || (&r)[-1].scene.empty())) {
+      fmt::print(out, "\nscenes of 10^4 objects in [-100, 100]^3, rays from 300 away; errors against rayform's brute "
+                      "force over the objects\n");
+    }
+    fmt::print(out, "{:<10}{:<12}{:<12}{:<10}{:>9.1f}{:>9}{:>15}{:>8}\n", r.scene.empty() ? r.primitive : r.scene,
+               r.scene.empty() ? r.transform : "", r.variant, r.query,
                r.ns_per_ray, r.error.hit_miss_wrong,
                r.query == "intersect" ? fmt::format("{}", r.error.t_ulp_quantile(0.99)) : std::string("-"), r.rounds);
   }

@@ -10,10 +10,12 @@
 namespace rayform::cases {
 namespace {
 
-/// One device for the process, single-threaded: the timings compare one core with one core.
+/// One device for the process. Its default configuration: "threads=1" would cap the whole
+/// process's oneTBB at one thread (Debian's Embree schedules with TBB), which serialised
+/// rayform's own parallel batches; rtcIntersect1 runs on the calling thread either way.
 RTCDevice device() {
   static const RTCDevice d = [] {
-    const RTCDevice created = rtcNewDevice("threads=1");
+    const RTCDevice created = rtcNewDevice(nullptr);
     if (!created) throw std::runtime_error("Embree: rtcNewDevice failed");
     return created;
   }();
@@ -76,6 +78,52 @@ RTCRay embree_ray(const Ray& ray) {
   return r;
 }
 
+/// The child scene with the canonical object of `shape`.
+RTCScene child_scene(const AnyShape& shape) {
+  const RTCScene child = rtcNewScene(device());
+  if (std::holds_alternative<Sphere>(shape)) add_point(child, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+  if (std::holds_alternative<Disk>(shape)) add_point(child, RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
+  if (std::holds_alternative<Box>(shape)) add_box(child);
+  if (const auto* mesh = std::get_if<Mesh>(&shape)) add_triangles(child, mesh->vertices(), mesh->faces());
+  rtcCommitScene(child);
+  return child;
+}
+
+/// Attaches an instance of `child` placed by `transform` (as floats) to `top`.
+void attach_instance(RTCScene top, RTCScene child, const Transform& transform) {
+  const RTCGeometry instance = rtcNewGeometry(device(), RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(instance, child);
+  std::array<float, 12> columns{};  // 3x4 column major: the linear part's columns, then the translation
+  const Eigen::Matrix4d& f = transform.world_from_object();
+  for (int j = 0; j < 4; ++j) {
+    for (int i = 0; i < 3; ++i) columns[static_cast<std::size_t>(3 * j + i)] = static_cast<float>(f(i, j));
+  }
+  rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, columns.data());
+  rtcCommitGeometry(instance);
+  rtcAttachGeometry(top, instance);
+  rtcReleaseGeometry(instance);
+}
+
+/// Embree's hit in double: t, o + t·v, its object-space Ng through the inverse transpose.
+Hit to_hit(const RTCRayHit& rh, const Ray& ray, const Transform& m) {
+  const double t = rh.ray.tfar;
+  // Embree reports an instance hit's Ng in the instanced (object) space; a triangle's is
+  // (b − a) × (c − a), as rayform's, and its sphere and disc normals point outward and +z.
+  const Eigen::Vector3d ng(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+  const Eigen::Vector3d point = ray.origin + t * ray.direction;
+  const Eigen::Vector3d object_point =
+      m.object_from_world().topLeftCorner<3, 3>() * point + m.object_from_world().topRightCorner<3, 1>();
+  return Hit{t, point, normal_to_world(m, ng), object_point};
+}
+
+RTCRayHit embree_ray_hit(const Ray& ray) {
+  RTCRayHit rh{};
+  rh.ray = embree_ray(ray);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
 }  // namespace
 
 struct EmbreeScene::State {
@@ -97,25 +145,9 @@ EmbreeScene::EmbreeScene(const AnyShape& shape, const Transform& transform) : st
   if (!embree_has(shape)) throw CaseError("the embree peer has no " + shape_name(shape) + " (Embree 3 has no such primitive)");
   State& s = *state_;
   s.transform = transform;
-  s.child = rtcNewScene(device());
-  if (std::holds_alternative<Sphere>(shape)) add_point(s.child, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-  if (std::holds_alternative<Disk>(shape)) add_point(s.child, RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
-  if (std::holds_alternative<Box>(shape)) add_box(s.child);
-  if (const auto* mesh = std::get_if<Mesh>(&shape)) add_triangles(s.child, mesh->vertices(), mesh->faces());
-  rtcCommitScene(s.child);
-
-  const RTCGeometry instance = rtcNewGeometry(device(), RTC_GEOMETRY_TYPE_INSTANCE);
-  rtcSetGeometryInstancedScene(instance, s.child);
-  std::array<float, 12> columns{};  // 3x4 column major: the linear part's columns, then the translation
-  const Eigen::Matrix4d& f = transform.world_from_object();
-  for (int j = 0; j < 4; ++j) {
-    for (int i = 0; i < 3; ++i) columns[static_cast<std::size_t>(3 * j + i)] = static_cast<float>(f(i, j));
-  }
-  rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, columns.data());
-  rtcCommitGeometry(instance);
+  s.child = child_scene(shape);
   s.top = rtcNewScene(device());
-  rtcAttachGeometry(s.top, instance);
-  rtcReleaseGeometry(instance);
+  attach_instance(s.top, s.child, transform);
   rtcCommitScene(s.top);
   if (rtcGetDeviceError(device()) != RTC_ERROR_NONE) throw CaseError("Embree could not build the scene");
 }
@@ -127,23 +159,63 @@ EmbreeScene& EmbreeScene::operator=(EmbreeScene&&) noexcept = default;
 std::optional<Hit> EmbreeScene::intersect(const Ray& ray) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh{};
-  rh.ray = embree_ray(ray);
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = embree_ray_hit(ray);
   rtcIntersect1(state_->top, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  const double t = rh.ray.tfar;
-  // Embree reports an instance hit's Ng in the instanced (object) space; a triangle's is
-  // (b − a) × (c − a), as rayform's, and its sphere and disc normals point outward and +z.
-  const Eigen::Vector3d ng(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
-  const Transform& m = state_->transform;
-  const Eigen::Vector3d object_point = m.object_from_world().topLeftCorner<3, 3>() * (ray.origin + t * ray.direction) +
-                                       m.object_from_world().topRightCorner<3, 1>();
-  return Hit{t, ray.origin + t * ray.direction, normal_to_world(m, ng), object_point};
+  return to_hit(rh, ray, state_->transform);
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay r = embree_ray(ray);
+  rtcOccluded1(state_->top, &context, &r);
+  return r.tfar == -std::numeric_limits<float>::infinity();
+}
+
+struct EmbreeInstances::State {
+  std::vector<RTCScene> children;  // one per shape type present, shared by its instances
+  RTCScene top = nullptr;
+  std::vector<Transform> transforms;
+
+  ~State() {
+    if (top) rtcReleaseScene(top);
+    for (const RTCScene c : children) rtcReleaseScene(c);
+  }
+};
+
+EmbreeInstances::EmbreeInstances(const std::vector<std::pair<AnyShape, Transform>>& objects)
+    : state_(std::make_unique<State>()) {
+  State& s = *state_;
+  s.top = rtcNewScene(device());
+  std::vector<RTCScene> by_type(std::variant_size_v<AnyShape>, nullptr);
+  for (const auto& [shape, transform] : objects) {
+    if (!embree_has(shape)) throw CaseError("the embree peer has no " + shape_name(shape));
+    RTCScene& child = by_type[shape.index()];
+    if (!child || std::holds_alternative<Mesh>(shape)) {  // meshes differ: a child each
+      child = child_scene(shape);
+      s.children.push_back(child);
+    }
+    attach_instance(s.top, child, transform);  // geometry IDs 0, 1, ... in order
+    s.transforms.push_back(transform);
+  }
+  rtcCommitScene(s.top);
+  if (rtcGetDeviceError(device()) != RTC_ERROR_NONE) throw CaseError("Embree could not build the scene");
+}
+
+EmbreeInstances::~EmbreeInstances() = default;
+
+std::optional<EmbreeInstances::Found> EmbreeInstances::intersect(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh = embree_ray_hit(ray);
+  rtcIntersect1(state_->top, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  const std::size_t object = rh.hit.instID[0];
+  return Found{to_hit(rh, ray, state_->transforms[object]), object};
+}
+
+bool EmbreeInstances::occluded(const Ray& ray) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay r = embree_ray(ray);

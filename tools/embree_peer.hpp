@@ -4,6 +4,8 @@
 
 #include <memory>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include "cases.hpp"
 
@@ -26,6 +28,29 @@ class EmbreeScene {
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
   std::optional<Hit> intersect(const Ray& ray) const;
+  bool occluded(const Ray& ray) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+/// Many objects as one Embree 3 scene: one instance per object of a child scene per shape
+/// (shared by all objects of that shape), Embree's BVH over the instances. The closest hit
+/// comes back as EmbreeScene's does, with the index of the object it is on.
+class EmbreeInstances {
+ public:
+  struct Found {
+    Hit hit;
+    std::size_t object;
+  };
+  /// Objects as (shape, transform); every shape must be one embree_has accepts.
+  explicit EmbreeInstances(const std::vector<std::pair<AnyShape, Transform>>& objects);
+  ~EmbreeInstances();
+  EmbreeInstances(const EmbreeInstances&) = delete;
+  EmbreeInstances& operator=(const EmbreeInstances&) = delete;
+
+  std::optional<Found> intersect(const Ray& ray) const;
   bool occluded(const Ray& ray) const;
 
  private:

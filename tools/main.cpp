@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
   rayform::cases::BenchOptions bench_options;
   std::vector<std::string> bench_primitives = rayform::cases::shape_names();
   bench_primitives.insert(bench_primitives.begin(), "all");
-  bench->add_option("--primitive", bench_options.primitive, "one primitive, or all (default)")
+  bench_primitives.push_back("scenes");
+  bench->add_option("--primitive", bench_options.primitive, "one primitive, the scenes (spheres-10000, mixed-10000), or all of them (default)")
       ->check(CLI::IsMember(bench_primitives));
   bench->add_option("--seconds", bench_options.seconds, "timing budget per primitive (default 1)")
       ->check(CLI::PositiveNumber);
