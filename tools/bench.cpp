@@ -15,6 +15,7 @@
 #include "embree_peer.hpp"
 #endif
 #include "rayform/baselines.hpp"
+#include "rayform/batch.hpp"
 #include "rayform/certified.hpp"
 #include "rayform/parallel.hpp"
 #include "rayform/scene.hpp"
@@ -238,6 +239,53 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
       }
       results.push_back(std::move(r));
       all.emplace_back(g, t);
+    }
+    if (primitive == "sphere") {
+      // Many rays against one object: the group's rays all against its first instance, by the
+      // scalar kernel in a loop (fast-one) and by the SoA batch (fast-batch), with errors from
+      // the reference on those same pairs.
+      // Each ray is carried into the first instance's frame (its object-space ray mapped out by
+      // that instance's M), so the rays keep their half-hit, half-miss mix.
+      std::vector<Case> one;
+      const Eigen::Matrix4d& m0 = groups[g].front().transform.world_from_object();
+      for (const Case& c : groups[g]) {
+        const Ray o = to_object_space(c.transform, c.ray);
+        const Ray carried{apply_linear(m0, o.origin) + m0.topRightCorner<3, 1>(), apply_linear(m0, o.direction), c.ray.t_min,
+                          c.ray.t_max};
+        one.push_back({c.id, c.shape, groups[g].front().transform, carried});
+      }
+      std::vector<const Case*> pointers;
+      for (const Case& c : one) pointers.push_back(&c);
+      const std::vector<reference::Answer> one_exact = exact_answers(pointers, never);
+      const auto instance = std::make_shared<Instance<Sphere>>(Instance<Sphere>{Sphere{}, one.front().transform});
+      auto batch = std::make_shared<RayBatch>();
+      for (const Case& c : one) batch->push_back(c.ray);
+      auto hits = std::make_shared<HitBatch>();
+      const Task scalar{"fast-one", "intersect", [=] {
+                          double sink = 0;
+                          for (std::size_t i = 0; i < batch->size(); ++i) {
+                            const auto h = intersect(*instance, (*batch)[i]);
+                            sink += h ? h->t + h->normal.x() : 0.0;
+                          }
+                          return sink;
+                        }};
+      const Task simd{"fast-batch", "intersect", [=] {
+                        intersect_batch(*instance, *batch, *hits);
+                        double sink = 0;
+                        for (std::size_t i = 0; i < batch->size(); ++i) sink += hits->hit[i] ? hits->t[i] + hits->nx[i] : 0.0;
+                        return sink;
+                      }};
+      HitBatch answers;
+      intersect_batch(*instance, *batch, answers);
+      for (const Task& t : {scalar, simd}) {
+        Result r{primitive, t.variant, t.query, to_string(k_kinds[g]), 0, {}, 0, {}};
+        for (std::size_t i = 0; i < one.size(); ++i) {
+          const std::optional<Hit> hit = t.variant == "fast-batch" ? answers[i] : intersect(*instance, one[i].ray);
+          r.error.add(compare(hit, one_exact[i]));
+        }
+        results.push_back(std::move(r));
+        all.emplace_back(g, t);
+      }
     }
   }
   std::size_t rounds = 0;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "rayform/config.hpp"
 #include "rayform/hit.hpp"
 #include "rayform/object_hit.hpp"
 #include "rayform/transform.hpp"
@@ -20,6 +21,20 @@ struct Instance {
 template <class Shape>
 Instance(Shape, Transform) -> Instance<Shape>;
 
+/// The linear part of a 4x4 matrix applied to v as a sum of its columns scaled by v's
+/// components, (m_·0·v0 + m_·1·v1) + m_·2·v2, each component left to right and without FMA:
+/// a fixed order (Eigen's matrix product may reassociate and fuse differently per build), so
+/// the batch and ball versions of the kernel round exactly as this one does. Eigen still
+/// evaluates the column expression with SIMD.
+RAYFORM_INLINE Eigen::Vector3d apply_linear(const Eigen::Matrix4d& m, const Eigen::Vector3d& v) {
+  return (m.col(0).head<3>() * v.x() + m.col(1).head<3>() * v.y()) + m.col(2).head<3>() * v.z();
+}
+/// The transposed linear part applied to v: component i is (m_0i·v0 + m_1i·v1) + m_2i·v2.
+RAYFORM_INLINE Eigen::Vector3d apply_linear_transposed(const Eigen::Matrix4d& m, const Eigen::Vector3d& v) {
+  return {m(0, 0) * v.x() + m(1, 0) * v.y() + m(2, 0) * v.z(), m(0, 1) * v.x() + m(1, 1) * v.y() + m(2, 1) * v.z(),
+          m(0, 2) * v.x() + m(1, 2) * v.y() + m(2, 2) * v.z()};
+}
+
 /// The world ray taken to object space with M⁻¹: the origin as a point, the direction as a
 /// vector, neither normalised, so t keeps its meaning. Identity costs nothing, translation an
 /// addition (bit-identical to the general path: the general path adds exact zeros).
@@ -31,15 +46,15 @@ inline Ray to_object_space(const Transform& transform, const Ray& ray) {
     case TransformKind::translation:
       return {ray.origin + inverse.topRightCorner<3, 1>(), ray.direction, ray.t_min, ray.t_max};
     default:
-      return {inverse.topLeftCorner<3, 3>() * ray.origin + inverse.topRightCorner<3, 1>(),
-              inverse.topLeftCorner<3, 3>() * ray.direction, ray.t_min, ray.t_max};
+      return {apply_linear(inverse, ray.origin) + inverse.topRightCorner<3, 1>(), apply_linear(inverse, ray.direction),
+              ray.t_min, ray.t_max};
   }
 }
 
 /// n/|n|, also when |n|² would overflow or underflow: outside [2^-1000, 2^1000] the vector is
 /// first scaled by a power of two (exact), so huge and tiny normals still come out unit.
 inline Eigen::Vector3d unit_vector(const Eigen::Vector3d& n) {
-  const double squared = n.squaredNorm();
+  const double squared = n.x() * n.x() + n.y() * n.y() + n.z() * n.z();
   if (squared > 0x1p-1000 && squared < 0x1p1000) return n / std::sqrt(squared);
   const double largest = n.cwiseAbs().maxCoeff();
   if (!(largest > 0) || !std::isfinite(largest)) return n / std::sqrt(squared);  // 0 or NaN: NaN
@@ -59,11 +74,11 @@ inline Eigen::Vector3d normal_to_world(const Transform& transform, const Eigen::
       return unit_vector(normal);
     case TransformKind::rigid:
     case TransformKind::similarity:
-      return unit_vector(transform.world_from_object().topLeftCorner<3, 3>() * normal);
+      return unit_vector(apply_linear(transform.world_from_object(), normal));
     case TransformKind::affine:
       break;
   }
-  return unit_vector(transform.object_from_world().topLeftCorner<3, 3>().transpose() * normal);
+  return unit_vector(apply_linear_transposed(transform.object_from_world(), normal));
 }
 
 /// The fast and accurate modes' range, in object space: every component of the object-space
