@@ -47,6 +47,11 @@ struct HitBatch {
 
 namespace detail {
 
+/// One row of apply_linear: r2·z + (r1·y + r0·x), fused as there.
+RAYFORM_INLINE double linear(const double (&row)[3], double x, double y, double z) {
+  return fast_mul_add(row[2], z, fast_mul_add(row[1], y, row[0] * x));
+}
+
 /// The batch loop for one way of taking rays to object space and normals back: Move 0 keeps
 /// the ray (identity), 1 adds the translation, 2 applies M⁻¹; Normal 0 keeps the object
 /// normal, 1 applies M's linear part (rigid, similarity), 2 the inverse transpose (affine).
@@ -80,19 +85,19 @@ void sphere_batch_loop(const Transform& m, const RayBatch& rays, HitBatch& out) 
   double* ny = out.ny.data();
   double* nz = out.nz.data();
   for (std::size_t i = 0; i < n; ++i) {
-    // to_object_space, in its fixed order (apply_linear).
+    // to_object_space, in apply_linear's fixed order.
     double o0 = ox[i], o1 = oy[i], o2 = oz[i], v0 = dx[i], v1 = dy[i], v2 = dz[i];
     if constexpr (Move == 1) {
       o0 = o0 + tr[0];
       o1 = o1 + tr[1];
       o2 = o2 + tr[2];
     } else if constexpr (Move == 2) {
-      o0 = (x[0][0] * ox[i] + x[0][1] * oy[i] + x[0][2] * oz[i]) + tr[0];
-      o1 = (x[1][0] * ox[i] + x[1][1] * oy[i] + x[1][2] * oz[i]) + tr[1];
-      o2 = (x[2][0] * ox[i] + x[2][1] * oy[i] + x[2][2] * oz[i]) + tr[2];
-      v0 = x[0][0] * dx[i] + x[0][1] * dy[i] + x[0][2] * dz[i];
-      v1 = x[1][0] * dx[i] + x[1][1] * dy[i] + x[1][2] * dz[i];
-      v2 = x[2][0] * dx[i] + x[2][1] * dy[i] + x[2][2] * dz[i];
+      o0 = linear(x[0], ox[i], oy[i], oz[i]) + tr[0];
+      o1 = linear(x[1], ox[i], oy[i], oz[i]) + tr[1];
+      o2 = linear(x[2], ox[i], oy[i], oz[i]) + tr[2];
+      v0 = linear(x[0], dx[i], dy[i], dz[i]);
+      v1 = linear(x[1], dx[i], dy[i], dz[i]);
+      v2 = linear(x[2], dx[i], dy[i], dz[i]);
     }
     // unit_sphere_nearest_root with its branches as selects (dot3's left-to-right sums).
     const double cx = o1 * v2 - o2 * v1, cy = o2 * v0 - o0 * v2, cz = o0 * v1 - o1 * v0;
@@ -113,9 +118,9 @@ void sphere_batch_loop(const Transform& m, const RayBatch& rays, HitBatch& out) 
     const double p0 = std::fma(t, v0, o0), p1 = std::fma(t, v1, o1), p2 = std::fma(t, v2, o2);
     double w0 = p0, w1 = p1, w2 = p2;
     if constexpr (Normal != 0) {
-      w0 = nm[0][0] * p0 + nm[0][1] * p1 + nm[0][2] * p2;
-      w1 = nm[1][0] * p0 + nm[1][1] * p1 + nm[1][2] * p2;
-      w2 = nm[2][0] * p0 + nm[2][1] * p1 + nm[2][2] * p2;
+      w0 = linear(nm[0], p0, p1, p2);
+      w1 = linear(nm[1], p0, p1, p2);
+      w2 = linear(nm[2], p0, p1, p2);
     }
     // unit_vector's fast range; outside it (never for a unit-size object seen from a sane
     // distance) hit = 2 asks the scalar fix-up below.

@@ -21,18 +21,20 @@ struct Instance {
 template <class Shape>
 Instance(Shape, Transform) -> Instance<Shape>;
 
-/// The linear part of a 4x4 matrix applied to v as a sum of its columns scaled by v's
-/// components, (m_·0·v0 + m_·1·v1) + m_·2·v2, each component left to right and without FMA:
-/// a fixed order (Eigen's matrix product may reassociate and fuse differently per build), so
-/// the batch and ball versions of the kernel round exactly as this one does. Eigen still
-/// evaluates the column expression with SIMD.
+/// The linear part of a 4x4 matrix applied to v in a fixed order, m_i2·v2 + (m_i1·v1 + m_i0·v0)
+/// with each addition fused into the product before it (fast_mul_add: one FMA each where the
+/// CPU has them): Eigen's matrix product may reassociate and fuse differently per build, and
+/// the batch version of the kernel must round exactly as this one does.
 RAYFORM_INLINE Eigen::Vector3d apply_linear(const Eigen::Matrix4d& m, const Eigen::Vector3d& v) {
-  return (m.col(0).head<3>() * v.x() + m.col(1).head<3>() * v.y()) + m.col(2).head<3>() * v.z();
+  Eigen::Vector3d r;
+  for (int i = 0; i < 3; ++i) r[i] = fast_mul_add(m(i, 2), v.z(), fast_mul_add(m(i, 1), v.y(), m(i, 0) * v.x()));
+  return r;
 }
-/// The transposed linear part applied to v: component i is (m_0i·v0 + m_1i·v1) + m_2i·v2.
+/// The transposed linear part applied to v, in the same order: m_2i·v2 + (m_1i·v1 + m_0i·v0).
 RAYFORM_INLINE Eigen::Vector3d apply_linear_transposed(const Eigen::Matrix4d& m, const Eigen::Vector3d& v) {
-  return {m(0, 0) * v.x() + m(1, 0) * v.y() + m(2, 0) * v.z(), m(0, 1) * v.x() + m(1, 1) * v.y() + m(2, 1) * v.z(),
-          m(0, 2) * v.x() + m(1, 2) * v.y() + m(2, 2) * v.z()};
+  Eigen::Vector3d r;
+  for (int i = 0; i < 3; ++i) r[i] = fast_mul_add(m(2, i), v.z(), fast_mul_add(m(1, i), v.y(), m(0, i) * v.x()));
+  return r;
 }
 
 /// The world ray taken to object space with M⁻¹: the origin as a point, the direction as a
