@@ -64,7 +64,27 @@ void add_box(RTCScene scene) {
   add_triangles(scene, v, faces);
 }
 
+/// Embree 3 asserts (and aborts the process, as Debian builds it) on a ray whose origin or
+/// direction has a component beyond 1.844·10^18 in float (its FLT_LARGE), in world space or
+/// in the instance's space, or whose tnear < 0 or tnear > tfar: such rays, and transforms with
+/// entries beyond that, are refused (with a margin of 2 for the float transform's rounding).
+/// Small numbers are refused too: in float they flush toward zero (a zero direction, a singular
+/// instance matrix whose float inverse overflows), which Embree asserts on just the same.
+constexpr double k_embree_large = 1.844e18, k_embree_small = 1e-12;
+
+/// Every component 0 or within [small, large] in magnitude.
+bool in_embree_range(const Eigen::Vector3d& v, double small, double large) {
+  return ((v.array() == 0) || ((v.cwiseAbs().array() >= small) && (v.cwiseAbs().array() <= large))).all();
+}
+
+bool embree_accepts(const Ray& ray) {
+  const float t_min = static_cast<float>(ray.t_min), t_max = static_cast<float>(ray.t_max);
+  return in_embree_range(ray.origin, 1e-30, k_embree_large) && in_embree_range(ray.direction, 1e-30, k_embree_large) &&
+         !ray.direction.isZero(0) && t_min >= 0 && t_min <= t_max;
+}
+
 RTCRay embree_ray(const Ray& ray) {
+  if (!embree_accepts(ray)) throw CaseError("the ray is outside Embree's range (|coordinates| ≤ 1.8e18, 0 ≤ t_min ≤ t_max)");
   RTCRay r{};
   r.org_x = static_cast<float>(ray.origin.x());
   r.org_y = static_cast<float>(ray.origin.y());
@@ -143,6 +163,12 @@ bool embree_has(const AnyShape& shape) {
 
 EmbreeScene::EmbreeScene(const AnyShape& shape, const Transform& transform) : state_(std::make_unique<State>()) {
   if (!embree_has(shape)) throw CaseError("the embree peer has no " + shape_name(shape) + " (Embree 3 has no such primitive)");
+  const Eigen::Matrix4d& f = transform.world_from_object();
+  for (int j = 0; j < 4; ++j) {
+    if (!in_embree_range(f.col(j).head<3>(), j < 3 ? k_embree_small : 1e-30, k_embree_large)) {
+      throw CaseError("the transform is outside the embree peer's float range (entries 0 or within [1e-12, 1.8e18])");
+    }
+  }
   State& s = *state_;
   s.transform = transform;
   s.child = child_scene(shape);
@@ -156,7 +182,16 @@ EmbreeScene::~EmbreeScene() = default;
 EmbreeScene::EmbreeScene(EmbreeScene&&) noexcept = default;
 EmbreeScene& EmbreeScene::operator=(EmbreeScene&&) noexcept = default;
 
+void EmbreeScene::check(const Ray& ray) const {
+  const Ray object = to_object_space(state_->transform, ray);
+  if (!in_embree_range(object.origin, 1e-30, 0.5 * k_embree_large) ||
+      !in_embree_range(object.direction, 1e-30, 0.5 * k_embree_large)) {
+    throw CaseError("the object-space ray is outside the embree peer's float range");
+  }
+}
+
 std::optional<Hit> EmbreeScene::intersect(const Ray& ray) const {
+  check(ray);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh = embree_ray_hit(ray);
@@ -166,6 +201,7 @@ std::optional<Hit> EmbreeScene::intersect(const Ray& ray) const {
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {
+  check(ray);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay r = embree_ray(ray);

@@ -27,10 +27,12 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
+  /// Both throw CaseError for a ray outside Embree's range (it would abort on it).
   std::optional<Hit> intersect(const Ray& ray) const;
   bool occluded(const Ray& ray) const;
 
  private:
+  void check(const Ray& ray) const;
   struct State;
   std::unique_ptr<State> state_;
 };
