@@ -14,6 +14,7 @@
 
 #include "rayform/certified.hpp"
 #include "rayform/rayform.hpp"
+#include "suites.hpp"
 
 using namespace rayform;
 
@@ -60,12 +61,6 @@ void check(const Shape& shape, const Transform& m, const Ray& ray) {
   }
 }
 
-Mesh octahedron() {
-  std::vector<Eigen::Vector3d> v{{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  std::vector<Mesh::Face> f{{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  return Mesh(std::move(v), std::move(f));
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -92,7 +87,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const InvalidTransform&) {
     return 0;
   }
-  static const Mesh mesh = octahedron();
+  static const Mesh mesh = cases::octahedron();  // the suites' closed 8-face mesh
   check(Sphere{}, m, ray);
   check(Plane{}, m, ray);
   check(Disk{}, m, ray);
