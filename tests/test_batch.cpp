@@ -13,8 +13,8 @@ TEST_CASE("Batch, every answer equals the scalar kernel's bit for bit, for every
     // instead, each case's ray against every one of 8 instances.
     for (std::size_t k = 0; k < 8; ++k) {
       const Instance<Sphere> instance{Sphere{}, suite[k * 97 % suite.size()].transform};
-      RayBatch rays;
-      for (const cases::Case& c : suite) rays.push_back(c.ray);
+      RayBatch rays;  // 1997 rays: 249 blocks of 8 and 5 left for the scalar tail
+      for (std::size_t j = 0; j + 3 < suite.size(); ++j) rays.push_back(suite[j].ray);
       HitBatch hits;
       intersect_batch(instance, rays, hits);
       for (std::size_t i = 0; i < rays.size(); ++i) {
