@@ -46,7 +46,7 @@ if(TARGET rayform_reference)
   rayform_add_test(test_extreme test_extreme.cpp)
   rayform_add_test(test_batch test_batch.cpp)
   target_link_libraries(test_batch PRIVATE rayform_cases)
-  target_link_libraries(test_extreme PRIVATE rayform_cases)
+  target_link_libraries(test_extreme PRIVATE rayform_cases rayform_testing)
   target_link_libraries(test_certified PRIVATE rayform_cases)
   target_link_libraries(test_accurate PRIVATE rayform_cases rayform_testing)
   add_test(NAME rayform_report_files

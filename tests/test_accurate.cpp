@@ -7,41 +7,13 @@
 #include "check.hpp"
 #include "rayform/accurate.hpp"
 #include "rayform_testing/error_bounds.hpp"
+#include "rayform_testing/normal_bound.hpp"
 #include "suites.hpp"
 #include "variants.hpp"
 
 using namespace rayform;
 
 namespace {
-
-/// Bound on the angle between the accurate normal and the exact one. The object point comes
-/// from the refined line within about u·(|p| + 1), so the object gradient g's direction moves
-/// by at most gamma(8)·(|p| + 1)/|g| (g is linear in p with coefficients at most 2, and the
-/// rounding of g itself is u). A⁻ᵀ amplifies a change of direction by at most κ₂ ≤ 3κ∞. The
-/// refined solve for A⁻ᵀ·g is within u + ρ² of it (ρ the kernel inverse's relative error),
-/// the rigid and similarity path uses A itself, off by A's departure from orthogonality;
-/// normalising adds gamma(3). Doubled for second-order terms.
-double normal_bound(const Transform& m, const Hit& hit, const cases::AnyShape& shape) {
-  const Eigen::Vector3d& p = hit.object_point;
-  double g = 2 * p.norm();  // the sphere's gradient
-  if (std::holds_alternative<Cylinder>(shape) && std::abs(p.z()) != 1) g = 2 * std::hypot(p.x(), p.y());
-  if (std::holds_alternative<Cone>(shape) && p.z() != -1) g = std::sqrt(5.0) * (1 - p.z()) / 2;
-  if (std::holds_alternative<Plane>(shape) || std::holds_alternative<Disk>(shape) || std::holds_alternative<Box>(shape) ||
-      std::holds_alternative<Mesh>(shape) || (std::holds_alternative<Cylinder>(shape) && std::abs(p.z()) == 1) ||
-      (std::holds_alternative<Cone>(shape) && p.z() == -1)) {
-    g = INFINITY;  // a flat part: its gradient does not depend on the point
-  }
-  const double kappa = 3 * testing::condition_number(m);
-  const double rho = testing::inverse_relative_error(m);
-  double transform = unit_roundoff<double> + rho * rho;
-  if (m.kind() == TransformKind::rigid || m.kind() == TransformKind::similarity) {
-    const Eigen::Matrix3d a = m.world_from_object().topLeftCorner<3, 3>();
-    const Eigen::Matrix3d ata = a.transpose() * a;
-    transform = testing::infinity_norm(Eigen::Matrix3d(ata / ata(0, 0) - Eigen::Matrix3d::Identity())) + gamma(4);
-  }
-  const double point = std::isinf(g) ? 0 : gamma(8) * (p.norm() + 1) / g;
-  return 2 * (kappa * (point + transform) + gamma(3));
-}
 
 }  // namespace
 
@@ -69,7 +41,10 @@ TEST_CASE("Accurate, faithful t and near-exact normals on every primitive's well
         CAPTURE(hit->t, exact.hit->rounded.t);
         REQUIRE(ulp_distance(hit->t, exact.hit->rounded.t) <= 1);
         const cases::Comparison comparison = cases::compare(hit, exact);
-        REQUIRE(*comparison.normal_radians <= normal_bound(c.transform, *hit, c.shape));
+        // The accurate object point comes from the refined line within about u·(|p| + 1):
+        // gamma(8)·(|p| + 1) covers it with the rounding of the gradient.
+        const double point_error = gamma(8) * (hit->object_point.norm() + 1);
+        REQUIRE(*comparison.normal_radians <= testing::normal_angle_bound(c.transform, *hit, c.shape, point_error));
       }
       CHECK(hits >= 100);  // every family aims at least half its rays inside
     }

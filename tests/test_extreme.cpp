@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "check.hpp"
+#include "rayform_testing/fast_bounds.hpp"
+#include "rayform_testing/normal_bound.hpp"
 #include "rayform/certified.hpp"
 #include "suites.hpp"
 
@@ -34,18 +36,36 @@ Answers answer(const cases::AnyShape& shape, const Transform& m, const Ray& ray)
       shape);
 }
 
-/// t within a relative 64u of the exact t (these rays are far from tangency and from every
-/// edge: the first-order bound of fast_bounds.hpp is a few u here) and a unit normal within
-/// 10⁻¹² rad of the exact one.
-void require_right(const std::optional<Hit>& hit, const reference::Answer& exact) {
+/// Whether a hit is right to the derived bounds: its t within `t_allowed` of the exact t, a
+/// unit normal (|‖n‖ − 1| ≤ 4u: three squares, a sum, a root and a division), and the normal
+/// within normal_angle_bound of the exact one, for an object point off by at most
+/// |v'|·t_allowed + δo + |t|·δv (the object ray's errors, error_bounds.hpp) + u·|p| (its FMA).
+void require_right(const std::optional<Hit>& hit, const cases::Case& c, const reference::Answer& exact,
+                   double t_allowed) {
   REQUIRE(hit.has_value() == exact.hit.has_value());
   if (!hit) return;
   const double t = exact.hit->rounded.t;
-  CHECK(std::abs(hit->t - t) <= 64 * unit_roundoff<double> * std::abs(t));
+  CAPTURE(hit->t, t, t_allowed);
+  CHECK(std::abs(hit->t - t) <= t_allowed);
   CHECK(std::abs(hit->normal.norm() - 1) <= 4 * unit_roundoff<double>);
   const auto comparison = cases::compare(hit, exact);
   REQUIRE(comparison.normal_radians.has_value());
-  CHECK(*comparison.normal_radians <= 1e-12);
+  const auto [d_o, d_v] = testing::object_ray_errors(c.transform, c.ray.origin, c.ray.direction);
+  const double v = to_object_space(c.transform, c.ray).direction.norm();
+  const double point_error = v * t_allowed + d_o + std::abs(t) * d_v + gamma(2) * (hit->object_point.norm() + 1);
+  CHECK(*comparison.normal_radians <= testing::normal_angle_bound(c.transform, *hit, c.shape, point_error));
+}
+
+/// The fast kernel's t bound (fast_bounds.hpp, the same as test_reference's) plus half an ulp
+/// for the reference's own rounding of t.
+double fast_allowed(const cases::Case& c, const reference::Answer& exact) {
+  return std::visit([&](const auto& s) { return testing::fast_t_bound(s, c.transform, c.ray, exact); }, c.shape) +
+         0.5 * (std::nextafter(exact.hit->rounded.t, INFINITY) - exact.hit->rounded.t);
+}
+
+/// One ulp of the exact t: the accurate mode's promise on well-conditioned cases (faithful).
+double one_ulp(const reference::Answer& exact) {
+  return std::nextafter(std::abs(exact.hit->rounded.t), INFINITY) - std::abs(exact.hit->rounded.t);
 }
 
 }  // namespace
@@ -62,9 +82,10 @@ TEST_CASE("Extreme, objects of size 1e±300 seen from as far: every mode answers
       REQUIRE_FALSE(range_error(m, ray).has_value());
       const Answers a = answer(shape, m, ray);
       REQUIRE(a.exact.hit.has_value());
-      require_right(a.fast, a.exact);
-      require_right(a.accurate, a.exact);
-      require_right(a.certified.hit, a.exact);
+      const cases::Case c{nullptr, shape, m, ray};
+      require_right(a.fast, c, a.exact, fast_allowed(c, a.exact));
+      require_right(a.accurate, c, a.exact, one_ulp(a.exact));
+      require_right(a.certified.hit, c, a.exact, fast_allowed(c, a.exact));  // fast's t when decided
       CHECK(a.certified.t_lo <= a.exact.hit->t_floor);
       CHECK(a.certified.t_hi >= a.exact.hit->t_ceil);
     }
@@ -124,8 +145,10 @@ TEST_CASE("Extreme, subnormal components beside normal ones are answered right",
     CAPTURE(cases::shape_name(shape));
     REQUIRE_FALSE(range_error(m, ray).has_value());
     const Answers a = answer(shape, m, ray);
-    require_right(a.fast, a.exact);
-    require_right(a.accurate, a.exact);
-    require_right(a.certified.hit, a.exact);
+    REQUIRE(a.exact.hit.has_value());
+    const cases::Case c{nullptr, shape, m, ray};
+    require_right(a.fast, c, a.exact, fast_allowed(c, a.exact));
+    require_right(a.accurate, c, a.exact, one_ulp(a.exact));
+    require_right(a.certified.hit, c, a.exact, fast_allowed(c, a.exact));
   }
 }

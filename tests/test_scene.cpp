@@ -106,11 +106,16 @@ TEST_CASE("Scene, world bounds contain every hit point of their object", "[scene
 TEST_CASE("Scene, the sphere's bound is its exact extent, padded only for rounding", "[scene]") {
   // x² / 9 + y² / 4 + z² = 1 moved to (1, 2, 3): extent exactly (±3, ±2, ±1) around it.
   const Bounds b = world_bounds(Instance{Sphere{}, Transform::translate({1, 2, 3}) * Transform::scale({3, 2, 1})});
-  const Eigen::Vector3d lo(-2, 0, 2), hi(4, 4, 4);
+  const Eigen::Vector3d lo(-2, 0, 2), hi(4, 4, 4), centre(1, 2, 3), half(3, 2, 1);
   for (int i = 0; i < 3; ++i) {
+    // The padding world_bounds adds: (|c| + h)·2^-50, then Interval's outward step
+    // |x|·2^-51 + 2^-1074 on an end of magnitude at most |c| + h, doubled for the roundings
+    // of the sums themselves.
+    const double s = centre[i] + half[i];
+    const double pad = 2 * (s * 0x1p-50 + s * 0x1p-51 + 0x1p-1074);
     CHECK(b.lo[i] <= lo[i]);
     CHECK(b.hi[i] >= hi[i]);
-    CHECK(lo[i] - b.lo[i] <= 1e-14);
-    CHECK(b.hi[i] - hi[i] <= 1e-14);
+    CHECK(lo[i] - b.lo[i] <= pad);
+    CHECK(b.hi[i] - hi[i] <= pad);
   }
 }

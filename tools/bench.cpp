@@ -355,76 +355,62 @@ std::vector<Result> bench_scenes(const BenchOptions& options, std::mt19937_64& r
     // Brute force over the objects: what the BVH must equal, and what Embree is held against.
     std::vector<std::optional<SceneHit>> truth;
     for (const Ray& r : *rays) truth.push_back(scene->intersect_brute_force(r));
+    // A row: its timed loop, and the answers it gave (an occluded answer as a hit without
+    // data), held against brute force.
     const auto add = [&](const std::string& variant, const std::string& query, std::function<double()> run,
-                         const std::function<std::optional<Hit>(std::size_t)>& answer) {
+                         const std::vector<std::optional<Hit>>& answers) {
       Result r{bs.name == "spheres-10000" ? "sphere" : "mixed", variant, query, "affine", 0, {}, 0, bs.name};
       for (std::size_t i = 0; i < rays->size(); ++i) {
-        const std::optional<Hit> hit = answer(i);
         Comparison c;
-        c.hit_miss_wrong = hit.has_value() != truth[i].has_value();
-        if (hit && truth[i] && query == "intersect") c.t_ulp = ulp_distance(hit->t, truth[i]->hit.t);
+        c.hit_miss_wrong = answers[i].has_value() != truth[i].has_value();
+        if (answers[i] && truth[i] && query == "intersect") c.t_ulp = ulp_distance(answers[i]->t, truth[i]->hit.t);
         r.error.add(c);
       }
       results.push_back(std::move(r));
       all.emplace_back(k, Task{variant, query, std::move(run)});
     };
-    const auto sum_hit = [](const std::optional<SceneHit>& h) { return h ? h->hit.t : 0.0; };
-    add("rayform", "intersect",
-        [=] {
-          double sink = 0;
-          for (const Ray& r : *rays) sink += sum_hit(scene->intersect_built(r));
-          return sink;
-        },
-        [&](std::size_t i) -> std::optional<Hit> {
-          const auto h = scene->intersect_built((*rays)[i]);
-          return h ? std::optional<Hit>(h->hit) : std::nullopt;
-        });
-    // The same batch on every core (TBB), the wall-clock time per ray.
+    // The answers of a per-ray query, and a timed loop over it.
+    const auto answers_of = [&](const auto& query) {
+      std::vector<std::optional<Hit>> out;
+      for (const Ray& r : *rays) out.push_back(query(r));
+      return out;
+    };
+    const auto loop_of = [rays](auto query) {
+      return std::function<double()>([rays, query] {
+        double sink = 0;
+        for (const Ray& r : *rays) {
+          const std::optional<Hit> h = query(r);
+          sink += h ? h->t + 1 : 0.0;
+        }
+        return sink;
+      });
+    };
+    const auto hit_of = [](const auto& found) { return found ? std::optional<Hit>(found->hit) : std::nullopt; };
+    const auto as_hit = [](bool blocked) { return blocked ? std::optional<Hit>(Hit{}) : std::nullopt; };
+
+    const auto closest = [=](const Ray& r) { return hit_of(scene->intersect_built(r)); };
+    const auto any = [=](const Ray& r) { return as_hit(scene->occluded_built(r)); };
+    add("rayform", "intersect", loop_of(closest), answers_of(closest));
+    // The same batch on every core (TBB), the wall-clock time per ray; its errors are those of
+    // its own parallel answers.
+    std::vector<std::optional<Hit>> parallel;
+    for (const auto& h : intersect_parallel(*scene, *rays)) parallel.push_back(hit_of(h));
     add("rayform-tbb", "intersect",
         [=] {
           double sink = 0;
-          for (const auto& h : intersect_parallel(*scene, *rays)) sink += sum_hit(h);
+          for (const auto& h : intersect_parallel(*scene, *rays)) sink += h ? h->hit.t + 1 : 0.0;
           return sink;
         },
-        [&](std::size_t i) -> std::optional<Hit> {
-          const auto h = scene->intersect_built((*rays)[i]);
-          return h ? std::optional<Hit>(h->hit) : std::nullopt;
-        });
-    add("rayform", "occluded",
-        [=] {
-          double sink = 0;
-          for (const Ray& r : *rays) sink += scene->occluded_built(r);
-          return sink;
-        },
-        [&](std::size_t i) -> std::optional<Hit> {
-          return scene->occluded_built((*rays)[i]) ? std::optional<Hit>(Hit{}) : std::nullopt;
-        });
+        parallel);
+    add("rayform", "occluded", loop_of(any), answers_of(any));
 #ifdef RAYFORM_HAVE_EMBREE
     const bool embree_can = std::all_of(bs.objects.begin(), bs.objects.end(), [](const auto& o) { return embree_has(o.first); });
     if (embree_can) {
       auto embree = std::make_shared<EmbreeInstances>(bs.objects);
-      add("embree", "intersect",
-          [=] {
-            double sink = 0;
-            for (const Ray& r : *rays) {
-              const auto h = embree->intersect(r);
-              sink += h ? h->hit.t : 0.0;
-            }
-            return sink;
-          },
-          [&](std::size_t i) -> std::optional<Hit> {
-            const auto h = embree->intersect((*rays)[i]);
-            return h ? std::optional<Hit>(h->hit) : std::nullopt;
-          });
-      add("embree", "occluded",
-          [=] {
-            double sink = 0;
-            for (const Ray& r : *rays) sink += embree->occluded(r);
-            return sink;
-          },
-          [&](std::size_t i) -> std::optional<Hit> {
-            return embree->occluded((*rays)[i]) ? std::optional<Hit>(Hit{}) : std::nullopt;
-          });
+      const auto embree_closest = [=](const Ray& r) { return hit_of(embree->intersect(r)); };
+      const auto embree_any = [=](const Ray& r) { return as_hit(embree->occluded(r)); };
+      add("embree", "intersect", loop_of(embree_closest), answers_of(embree_closest));
+      add("embree", "occluded", loop_of(embree_any), answers_of(embree_any));
     }
 #endif
   }
