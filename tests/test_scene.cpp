@@ -119,3 +119,154 @@ TEST_CASE("Scene, the sphere's bound is its exact extent, padded only for roundi
     CHECK(b.hi[i] - hi[i] <= pad);
   }
 }
+
+namespace {
+
+/// A node whose children are the given boxes (at most k_bvh_width), every slot valid.
+detail::WideNode node_of(const std::vector<Bounds>& boxes) {
+  detail::WideNode n;
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    for (int i = 0; i < 3; ++i) {
+      n.bound[0][i][k] = boxes[k].lo[i];
+      n.bound[1][i][k] = boxes[k].hi[i];
+    }
+    n.valid |= 1u << k;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("BVH, the slab test never misses a box the exact ray touches", "[scene][bvh]") {
+  // Rays with exact arithmetic: o and v small integers times powers of two, so o + t·v is
+  // exact for small integer t. Each box has a corner exactly on the ray at t; per axis it lies
+  // on the side the ray enters through there or on the side it leaves through, at random. With
+  // sides mixed, the exact ray touches the closed box at that corner only: it enters one slab
+  // exactly as it leaves another, the hardest case for a rounded slab test. Every such box must
+  // be met, at an entry no later than t.
+  std::mt19937_64 random(20261221);
+  std::uniform_int_distribution<int> small(-20, 20), scale(-40, 40), step(1, 9), coin(0, 1);
+  int tested = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double s = std::ldexp(1.0, scale(random));
+    Eigen::Vector3d o(small(random), small(random), small(random)), v(small(random), small(random), small(random));
+    if (v.isZero(0)) v.x() = 1;
+    o *= s;
+    v *= s;
+    const Ray ray{o, v};
+    const double t = step(random);
+    const Eigen::Vector3d touch = o + t * v;  // exact: small integers times one power of two
+    std::vector<Bounds> boxes;
+    for (int k = 0; k < detail::k_bvh_width; ++k) {
+      Bounds b;
+      for (int a = 0; a < 3; ++a) {
+        const double size = std::ldexp(1.0, scale(random) / 2) * s;
+        // ahead: the part of the axis the ray moves into after t (either side when v_a = 0).
+        const bool ahead = coin(random) == 1;
+        const bool upward = v[a] > 0 || (v[a] == 0 && coin(random) == 1);
+        const bool above = ahead == upward;
+        b.lo[a] = above ? touch[a] : touch[a] - size;
+        b.hi[a] = above ? touch[a] + size : touch[a];
+      }
+      boxes.push_back(b);
+    }
+    detail::WideBvh bvh;
+    std::vector<detail::BoxRef> refs;
+    for (std::uint32_t k = 0; k < boxes.size(); ++k) refs.push_back({boxes[k], k});
+    bvh.build(refs);
+    detail::SlabRay slab;
+    REQUIRE(detail::slab_ray(ray, bvh.extent(), slab));
+    const detail::WideNode n = node_of(boxes);
+    double entry[detail::k_bvh_width], entry_portable[detail::k_bvh_width];
+    const unsigned all = (1u << detail::k_bvh_width) - 1;
+    CAPTURE(i, o.transpose(), v.transpose(), t);
+    CHECK(detail::meets(n, slab, 0, std::numeric_limits<double>::infinity(), entry) == all);
+    CHECK(detail::meets_portable(n, slab, 0, std::numeric_limits<double>::infinity(), entry_portable) == all);
+    for (int k = 0; k < detail::k_bvh_width; ++k) {
+      CHECK(entry[k] <= t);
+      CHECK(entry[k] == entry_portable[k]);
+    }
+    // t_max exactly at the touching point still meets it (the interval is closed there).
+    CHECK(detail::meets(n, slab, 0, t, entry) == all);
+    ++tested;
+  }
+  CHECK(tested == 20000);
+}
+
+TEST_CASE("BVH, the SIMD slab test equals the portable one on random boxes", "[scene][bvh]") {
+  std::mt19937_64 random(20261222);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  int met = 0, missed = 0;
+  for (int i = 0; i < 20000; ++i) {
+    std::vector<Bounds> boxes;
+    for (int k = 0; k < detail::k_bvh_width; ++k) {
+      const Eigen::Vector3d c(20 * unit(random), 20 * unit(random), 20 * unit(random));
+      const Eigen::Vector3d h = 10 * Eigen::Vector3d(unit(random), unit(random), unit(random)).cwiseAbs();
+      boxes.push_back({c - h, c + h});
+    }
+    Ray ray = random_ray(random);
+    detail::SlabRay slab;
+    REQUIRE(detail::slab_ray(ray, Eigen::Vector3d::Constant(30), slab));
+    const detail::WideNode n = node_of(boxes);
+    double a[detail::k_bvh_width], b[detail::k_bvh_width];
+    const double t_max = 1 + unit(random);  // the ray reaches its target at t = 1
+    const unsigned simd = detail::meets(n, slab, 0, t_max, a), portable = detail::meets_portable(n, slab, 0, t_max, b);
+    REQUIRE(simd == portable);
+    for (int k = 0; k < detail::k_bvh_width; ++k) {
+      if ((simd >> k) & 1) {
+        CHECK(a[k] == b[k]);
+        ++met;
+      } else {
+        ++missed;
+      }
+    }
+  }
+  CHECK(met > 1000);  // both outcomes were exercised
+  CHECK(missed > 1000);
+}
+
+TEST_CASE("Scene, rays and objects outside the traversal's range still equal brute force", "[scene]") {
+  std::mt19937_64 random(20261223);
+  Scene scene;
+  for (int i = 0; i < 200; ++i) scene.add(Instance{Sphere{}, placement(random)});
+  // Bounds beyond 2^500: kept out of the BVH and tested on every ray.
+  const ObjectId huge = scene.add(Instance{Sphere{}, Transform::translate({0, 0, 0x1p501}) * Transform::scale({0x1p501, 1, 1})});
+  scene.add(Instance{Plane{}, Transform::translate({0, 0, -70})});
+  scene.build();
+  REQUIRE(scene.unbounded().size() == 2);
+  CHECK(scene.unbounded()[0] == huge);
+  int compared = 0;
+  for (int i = 0; i < 2000; ++i) {
+    Ray ray = random_ray(random);
+    switch (i % 4) {
+      case 0: ray.direction.x() = 1e-200; break;           // a component below 2^-500, not zero
+      case 1: ray.origin.z() = 0x1p501; ray.direction.z() = -0x1p501; break;  // origin beyond 2^500
+      case 2: ray.direction *= 0x1p501; break;             // direction beyond 2^500
+      default: break;
+    }
+    const auto expected = scene.intersect_brute_force(ray);
+    const auto got = scene.intersect(ray);
+    CAPTURE(i, ray.origin.transpose(), ray.direction.transpose());
+    REQUIRE(got.has_value() == expected.has_value());
+    CHECK(scene.occluded(ray) == expected.has_value());
+    if (!expected) continue;
+    CHECK(got->hit.t == expected->hit.t);
+    CHECK(got->object == expected->object);
+    ++compared;
+  }
+  CHECK(compared > 500);
+}
+
+TEST_CASE("Scene, empty and one-object scenes", "[scene]") {
+  Scene empty;
+  const Ray ray{{0, 0, -5}, {0, 0, 1}};
+  CHECK_FALSE(empty.intersect(ray).has_value());
+  CHECK_FALSE(empty.occluded(ray));
+  Scene one;
+  one.add(Instance{Sphere{}, Transform::translate({0, 0, 1})});
+  const auto hit = one.intersect(ray);
+  REQUIRE(hit.has_value());
+  CHECK(hit->hit.t == 5);  // the sphere |p − (0, 0, 1)| = 1 is entered at z = 0
+  CHECK(one.occluded(ray));
+  CHECK_FALSE(one.occluded(Ray{{0, 0, -5}, {0, 0, 1}, 0, 4}));
+}

@@ -9,3 +9,10 @@
 #else
 #define RAYFORM_INLINE inline
 #endif
+
+/// The same for a lambda, written after its parameter list: `[&](int x) RAYFORM_INLINE_LAMBDA {`.
+#if defined(__GNUC__) || defined(__clang__)
+#define RAYFORM_INLINE_LAMBDA __attribute__((always_inline))
+#else
+#define RAYFORM_INLINE_LAMBDA
+#endif

@@ -21,11 +21,13 @@ struct Instance {
 template <class Shape>
 Instance(Shape, Transform) -> Instance<Shape>;
 
-/// The linear part of a 4x4 matrix applied to v in a fixed order, m_i2·v2 + (m_i1·v1 + m_i0·v0)
+/// The linear part of an affine matrix (the top left 3x3 of any matrix type with at least
+/// three rows and columns) applied to v in a fixed order, m_i2·v2 + (m_i1·v1 + m_i0·v0)
 /// with each addition fused into the product before it (fast_mul_add: one FMA each where the
 /// CPU has them): Eigen's matrix product may reassociate and fuse differently per build, and
 /// the batch version of the kernel must round exactly as this one does.
-RAYFORM_INLINE Eigen::Vector3d apply_linear(const Eigen::Matrix4d& m, const Eigen::Vector3d& v) {
+template <class M>
+RAYFORM_INLINE Eigen::Vector3d apply_linear(const M& m, const Eigen::Vector3d& v) {
   Eigen::Vector3d r;
   for (int i = 0; i < 3; ++i) r[i] = fast_mul_add(m(i, 2), v.z(), fast_mul_add(m(i, 1), v.y(), m(i, 0) * v.x()));
   return r;
@@ -37,20 +39,25 @@ RAYFORM_INLINE Eigen::Vector3d apply_linear_transposed(const Eigen::Matrix4d& m,
   return r;
 }
 
-/// The world ray taken to object space with M⁻¹: the origin as a point, the direction as a
-/// vector, neither normalised, so t keeps its meaning. Identity costs nothing, translation an
-/// addition (bit-identical to the general path: the general path adds exact zeros).
-inline Ray to_object_space(const Transform& transform, const Ray& ray) {
-  const Transform::Matrix& inverse = transform.object_from_world();
-  switch (transform.kind()) {
+/// The world ray taken to object space with M⁻¹ (`inverse`, any matrix type with at least three
+/// rows and four columns, of a transform of kind `kind`): the origin as a point, the direction
+/// as a vector, neither normalised, so t keeps its meaning. Identity costs nothing, translation
+/// an addition (bit-identical to the general path: the general path adds exact zeros).
+template <class M>
+RAYFORM_INLINE Ray to_object_space(TransformKind kind, const M& inverse, const Ray& ray) {
+  const Eigen::Vector3d translation(inverse(0, 3), inverse(1, 3), inverse(2, 3));
+  switch (kind) {
     case TransformKind::identity:
       return ray;
     case TransformKind::translation:
-      return {ray.origin + inverse.topRightCorner<3, 1>(), ray.direction, ray.t_min, ray.t_max};
+      return {ray.origin + translation, ray.direction, ray.t_min, ray.t_max};
     default:
-      return {apply_linear(inverse, ray.origin) + inverse.topRightCorner<3, 1>(), apply_linear(inverse, ray.direction),
-              ray.t_min, ray.t_max};
+      return {apply_linear(inverse, ray.origin) + translation, apply_linear(inverse, ray.direction), ray.t_min,
+              ray.t_max};
   }
+}
+RAYFORM_INLINE Ray to_object_space(const Transform& transform, const Ray& ray) {
+  return to_object_space(transform.kind(), transform.object_from_world(), ray);
 }
 
 /// n/|n|, also when |n|² would overflow or underflow: outside [2^-1000, 2^1000] the vector is

@@ -10,6 +10,7 @@
 #include <tuple>
 #include <vector>
 
+#include "rayform/bvh.hpp"
 #include "rayform/instance.hpp"
 #include "rayform/interval.hpp"
 #include "rayform/shapes/box.hpp"
@@ -21,23 +22,6 @@
 #include "rayform/shapes/sphere.hpp"
 
 namespace rayform {
-
-/// An axis-aligned box [lo, hi] in world space.
-struct Bounds {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
-
-  void grow(const Bounds& b) {
-    lo = lo.cwiseMin(b.lo);
-    hi = hi.cwiseMax(b.hi);
-  }
-  Eigen::Vector3d centre() const { return 0.5 * lo + 0.5 * hi; }
-  /// Half the surface area (the SAH only compares them).
-  double half_area() const {
-    const Eigen::Vector3d e = (hi - lo).cwiseMax(0.0);
-    return e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
-  }
-};
 
 namespace detail {
 
@@ -119,16 +103,55 @@ struct SceneHit {
   ObjectId object;
 };
 
+namespace detail {
+
+/// The t of the nearest hit of `ray` with `shape` placed by a transform of kind `kind` and
+/// inverse `inverse`, without its point or normal: the computation of intersect(instance, ray)
+/// up to its t, so the same t bit for bit.
+template <class Shape, class M>
+RAYFORM_INLINE std::optional<double> nearest_t(const Shape& shape, TransformKind kind, const M& inverse,
+                                               const Ray& ray) {
+  const Ray r = to_object_space(kind, inverse, ray);
+  if constexpr (std::is_same_v<Shape, Sphere>) {
+    return unit_sphere_nearest_root(r.origin, r.direction, r.t_min, r.t_max);
+  } else {
+    const auto found = shape.intersect(r);
+    return found ? std::optional<double>(found->t) : std::nullopt;
+  }
+}
+
+}  // namespace detail
+
 /// Many transformed objects of mixed primitive types. Objects are stored per type, so a test
 /// is a direct call of that type's kernel (a switch on the type, no virtual call); `build`
-/// makes a BVH over their world bounds (binned surface-area heuristic, Wald 2007, 16 bins,
-/// at most 4 objects a leaf); planes, being unbounded, stay outside it and are tested on every
-/// ray. Queries equal brute force over the objects: the closest hit is the nearest of the
-/// objects' own fast-kernel hits (among exactly equal t, the object added first of its type,
-/// types in Types order), and `occluded` is whether any object is hit.
+/// makes a four-wide BVH over their world bounds (detail::WideBvh). Planes, being unbounded,
+/// stay outside it and are tested on every ray, as are objects whose bounds reach beyond the
+/// traversal's range (k_traversal_limit); a ray outside that range is tested against every
+/// object.
+///
+/// Queries equal brute force over the objects: the closest hit is the nearest of the objects'
+/// own fast-kernel hits over the ray's whole (t_min, t_max) (among exactly equal t, the object
+/// added first of its type, types in Types order), and `occluded` is whether any object is
+/// hit. The BVH culls only boxes the exact ray misses, so one caveat remains: a fast-kernel hit
+/// that rounding puts outside its object's exact box (within the kernel's own error of a box
+/// face, as near tangency) can be culled where brute force would report it.
 class Scene {
  public:
   using Types = std::tuple<Sphere, Plane, Disk, Box, Cylinder, Cone, Mesh>;
+
+ private:
+  /// f(the instance `id` names), called with that instance's own type (defined before the
+  /// members that call it: its return type is deduced).
+  template <std::size_t I = 0, class F>
+  RAYFORM_INLINE auto visit(ObjectId id, F&& f) const {
+    if constexpr (I + 1 == std::tuple_size_v<Types>) {
+      return f(std::get<I>(objects_)[id.index]);
+    } else {
+      if (id.type == I) return f(std::get<I>(objects_)[id.index]);
+      return visit<I + 1>(id, std::forward<F>(f));
+    }
+  }
+ public:
 
   template <class Shape>
   ObjectId add(const Instance<Shape>& instance) {
@@ -145,24 +168,30 @@ class Scene {
 
   /// Builds the BVH; queries call it when objects were added since.
   void build() {
-    refs_.clear();
+    std::vector<detail::BoxRef> refs;
+    std::vector<ObjectId> bounded;
     unbounded_.clear();
     for_each_type([&](const auto& list, std::uint32_t type) {
       for (std::uint32_t i = 0; i < list.size(); ++i) {
         const Bounds b = world_bounds(list[i]);
-        if (b.lo.allFinite() && b.hi.allFinite()) {
-          refs_.push_back({b, {type, i}});
+        const bool in_range = (b.lo.array().abs() <= k_traversal_limit).all() &&
+                              (b.hi.array().abs() <= k_traversal_limit).all();
+        if (in_range) {
+          refs.push_back({b, static_cast<std::uint32_t>(bounded.size())});
+          bounded.push_back({type, i});
         } else {
           unbounded_.push_back({type, i});
         }
       }
     });
-    nodes_.clear();
-    order_.clear();
-    if (!refs_.empty()) {
-      nodes_.reserve(2 * refs_.size());
-      nodes_.push_back({});
-      split(0, 0, static_cast<std::uint32_t>(refs_.size()));
+    bvh_.build(refs);
+    records_.clear();
+    for (const std::uint32_t item : bvh_.items()) {
+      const ObjectId id = bounded[item];
+      visit(id, [&](const auto& instance) {
+        const Transform& m = instance.world_from_object;
+        records_.push_back({m.object_from_world().template topRows<3>(), m.kind(), id});
+      });
     }
     built_ = true;
   }
@@ -181,23 +210,29 @@ class Scene {
 
   /// The same queries on a built scene, callable from many threads at once.
   std::optional<SceneHit> intersect_built(const Ray& ray) const {
-    std::optional<SceneHit> best;
-    Ray r = ray;
-    const auto consider = [&](ObjectId id) {
-      const std::optional<Hit> h = intersect_object(id, r);
-      // Strictly nearer, or as near and first in brute-force order: the answer does not
-      // depend on the BVH's visiting order.
-      if (h && (!best || h->t < best->hit.t || (h->t == best->hit.t && before(id, best->object)))) {
-        best = SceneHit{*h, id};
-        r.t_max = std::nextafter(h->t, std::numeric_limits<double>::infinity());  // keep ties
+    // Each object's t is over the whole (t_min, t_max), as brute force has it; only the
+    // traversal's copy of the ray shrinks, to cull boxes entered beyond the nearest hit.
+    Ray culling = ray;
+    std::optional<double> best_t;
+    ObjectId best;
+    const auto consider = [&](ObjectId id, std::optional<double> t) RAYFORM_INLINE_LAMBDA {
+      if (t && (!best_t || *t < *best_t || (*t == *best_t && before(id, best)))) {
+        best_t = t;
+        best = id;
+        culling.t_max = *t;  // a box entered exactly at t may still hold a tie
       }
-    };
-    for (const ObjectId id : unbounded_) consider(id);
-    traverse(r, [&](ObjectId id) {
-      consider(id);
       return false;
+    };
+    for (const ObjectId id : unbounded_) {
+      consider(id, visit(id, [&](const auto& instance) { return detail::nearest_t(instance.shape,
+          instance.world_from_object.kind(), instance.world_from_object.object_from_world(), ray); }));
+    }
+    each_candidate(culling, [&](const Record& record) RAYFORM_INLINE_LAMBDA {
+      return consider(record.id, nearest_t_of(record, ray));
     });
-    return best;
+    if (!best_t) return std::nullopt;
+    // The full hit of the one object found: the same computation, so the same t.
+    return SceneHit{*intersect_object(best, ray), best};
   }
 
   bool occluded_built(const Ray& ray) const {
@@ -205,7 +240,7 @@ class Scene {
       if (occluded_object(id, ray)) return true;
     }
     bool found = false;
-    traverse(ray, [&](ObjectId id) { return found = occluded_object(id, ray); });
+    each_candidate(ray, [&](const Record& record) RAYFORM_INLINE_LAMBDA { return found = occluded_record(record, ray); });
     return found;
   }
 
@@ -227,17 +262,11 @@ class Scene {
     return n;
   }
 
- private:
-  struct Ref {
-    Bounds bounds;
-    ObjectId id;
-  };
-  struct Node {
-    Bounds bounds;
-    std::uint32_t first = 0;  ///< a leaf's first entry in order_, or an inner node's left child
-    std::uint32_t count = 0;  ///< objects in a leaf; 0 for an inner node (right child = left + 1)
-  };
+  /// The objects kept out of the BVH and tested on every ray (planes, and objects whose
+  /// bounds reach beyond the traversal's range).
+  const std::vector<ObjectId>& unbounded() const { return unbounded_; }
 
+ private:
   template <class Shape, std::size_t I = 0>
   static constexpr std::uint32_t type_index() {
     if constexpr (std::is_same_v<std::tuple_element_t<I, Types>, Shape>) {
@@ -257,15 +286,6 @@ class Scene {
 
   static bool before(ObjectId a, ObjectId b) { return a.type != b.type ? a.type < b.type : a.index < b.index; }
 
-  template <std::size_t I = 0, class F>
-  auto visit(ObjectId id, F&& f) const {
-    if constexpr (I + 1 == std::tuple_size_v<Types>) {
-      return f(std::get<I>(objects_)[id.index]);
-    } else {
-      if (id.type == I) return f(std::get<I>(objects_)[id.index]);
-      return visit<I + 1>(id, std::forward<F>(f));
-    }
-  }
   std::optional<Hit> intersect_object(ObjectId id, const Ray& ray) const {
     return visit(id, [&](const auto& instance) { return rayform::intersect(instance, ray); });
   }
@@ -273,169 +293,48 @@ class Scene {
     return visit(id, [&](const auto& instance) { return rayform::occluded(instance, ray); });
   }
 
-  /// Binned SAH split of refs_[begin, end) into node `index`.
-  void split(std::uint32_t index, std::uint32_t begin, std::uint32_t end) {
-    Bounds bounds, centres;
-    for (std::uint32_t i = begin; i < end; ++i) {
-      bounds.grow(refs_[i].bounds);
-      const Eigen::Vector3d c = refs_[i].bounds.centre();
-      centres.grow({c, c});
-    }
-    nodes_[index].bounds = bounds;
-    const std::uint32_t count = end - begin;
-    const auto make_leaf = [&] {
-      nodes_[index].first = static_cast<std::uint32_t>(order_.size());
-      nodes_[index].count = count;
-      for (std::uint32_t i = begin; i < end; ++i) order_.push_back(refs_[i].id);
-    };
-    if (count <= k_leaf_size) return make_leaf();
-    constexpr int bins = 16;
-    int best_axis = -1;
-    int best_bin = 0;
-    double best_cost = std::numeric_limits<double>::infinity();
-    for (int axis = 0; axis < 3; ++axis) {
-      const double lo = centres.lo[axis], extent = centres.hi[axis] - lo;
-      if (!(extent > 0)) continue;
-      std::array<Bounds, bins> bin_bounds;
-      std::array<std::uint32_t, bins> bin_count{};
-      for (std::uint32_t i = begin; i < end; ++i) {
-        const int b = std::min(bins - 1, static_cast<int>(bins * (refs_[i].bounds.centre()[axis] - lo) / extent));
-        bin_bounds[static_cast<std::size_t>(b)].grow(refs_[i].bounds);
-        ++bin_count[static_cast<std::size_t>(b)];
-      }
-      std::array<double, bins> right_area{};
-      std::array<std::uint32_t, bins> right_count{};
-      Bounds acc;
-      std::uint32_t n = 0;
-      for (int b = bins - 1; b > 0; --b) {
-        acc.grow(bin_bounds[static_cast<std::size_t>(b)]);
-        n += bin_count[static_cast<std::size_t>(b)];
-        right_area[static_cast<std::size_t>(b)] = acc.half_area();
-        right_count[static_cast<std::size_t>(b)] = n;
-      }
-      acc = Bounds{};
-      n = 0;
-      for (int b = 0; b + 1 < bins; ++b) {
-        acc.grow(bin_bounds[static_cast<std::size_t>(b)]);
-        n += bin_count[static_cast<std::size_t>(b)];
-        const std::uint32_t right = right_count[static_cast<std::size_t>(b + 1)];
-        if (n == 0 || right == 0) continue;
-        const double cost = acc.half_area() * n + right_area[static_cast<std::size_t>(b + 1)] * right;
-        if (cost < best_cost) {
-          best_cost = cost;
-          best_axis = axis;
-          best_bin = b;
-        }
-      }
-    }
-    if (best_axis < 0 || best_cost >= bounds.half_area() * count) return make_leaf();
-    const double lo = centres.lo[best_axis], extent = centres.hi[best_axis] - lo;
-    const auto middle = std::partition(refs_.begin() + begin, refs_.begin() + end, [&](const Ref& r) {
-      return std::min(bins - 1, static_cast<int>(bins * (r.bounds.centre()[best_axis] - lo) / extent)) <= best_bin;
+  /// A BVH item: its object's inverse transform copied beside its id, in leaf order, so that a
+  /// leaf's tests read one compact run of memory (an instance's Transform holds both matrices;
+  /// a test needs only three rows of the inverse). The shape itself comes from the per-type
+  /// list (only a mesh has data).
+  struct Record {
+    Eigen::Matrix<double, 3, 4, Eigen::RowMajor> inverse;
+    TransformKind kind;
+    ObjectId id;
+  };
+
+  RAYFORM_INLINE std::optional<double> nearest_t_of(const Record& record, const Ray& ray) const {
+    return visit(record.id, [&](const auto& instance) RAYFORM_INLINE_LAMBDA {
+      return detail::nearest_t(instance.shape, record.kind, record.inverse, ray);
     });
-    const auto mid = static_cast<std::uint32_t>(middle - refs_.begin());
-    const auto left = static_cast<std::uint32_t>(nodes_.size());
-    nodes_[index].first = left;
-    nodes_[index].count = 0;
-    nodes_.push_back({});
-    nodes_.push_back({});
-    split(left, begin, mid);
-    split(left + 1, mid, end);
+  }
+  RAYFORM_INLINE bool occluded_record(const Record& record, const Ray& ray) const {
+    return visit(record.id, [&](const auto& instance) RAYFORM_INLINE_LAMBDA {
+      return instance.shape.occluded(to_object_space(record.kind, record.inverse, ray));
+    });
   }
 
-  /// Whether the ray's (t_min, t_max) meets the closed box, decided conservatively: a slab
-  /// test in which each slab distance (b − o_i)·(1/v_i), with its three roundings (relative
-  /// error ≤ gamma(3)), is moved outward by 2·gamma(3) of its magnitude, so rounding never culls
-  /// a box the exact ray enters (after Ize, "Robust BVH Ray Traversal", JCGT 2(2), 2013). A zero
-  /// direction component is decided by comparison: the ray then stays in the slab or never
-  /// enters it, and no 0·∞ arises.
-  static bool meets(const Bounds& b, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                    const Eigen::Vector3d& inverse, double t_min, double t_max, double& entry) {
-    constexpr double widen = 2 * gamma(3);
-    double near = t_min, far = t_max;
-    for (int i = 0; i < 3; ++i) {
-      if (direction[i] == 0) {
-        if (origin[i] < b.lo[i] || origin[i] > b.hi[i]) return false;
-        continue;
-      }
-      const double t0 = (b.lo[i] - origin[i]) * inverse[i], t1 = (b.hi[i] - origin[i]) * inverse[i];
-      const double lo = std::min(t0, t1), hi = std::max(t0, t1);
-      near = std::max(near, lo - std::abs(lo) * widen);
-      far = std::min(far, hi + std::abs(hi) * widen);
-    }
-    entry = near;
-    return near <= far;
-  }
-
-  /// Visits the objects of every leaf the ray meets, nearer boxes first; `at_object` returns
-  /// true to stop. Both children's boxes are tested before either is visited, the nearer
-  /// entered first, and a box entered beyond the ray's current t_max (a closest-hit search
-  /// shrinks it as it goes) is skipped when popped.
+  /// Calls at_object(record) for the bounded objects whose boxes `ray` may meet, nearer boxes first
+  /// (every bounded object for a ray outside the traversal's range); at_object returns true
+  /// to stop. `ray.t_max` may shrink during the walk.
   template <class F>
-  void traverse(const Ray& r, F&& at_object) const {
-    if (nodes_.empty()) return;
-    const Eigen::Vector3d inverse = r.direction.cwiseInverse();
-    struct Entry {
-      std::uint32_t node;
-      double t;
-    };
-    // A fixed stack for the usual depth, spilling into a vector for degenerate trees.
-    std::array<Entry, 64> fixed;
-    std::vector<Entry> spill;
-    std::size_t top = 0;
-    const auto push = [&](Entry e) {
-      if (top < fixed.size()) {
-        fixed[top++] = e;
-      } else {
-        spill.push_back(e);
-      }
-    };
-    const auto pop = [&] {
-      if (!spill.empty()) {
-        const Entry e = spill.back();
-        spill.pop_back();
-        return e;
-      }
-      return fixed[--top];
-    };
-    double root_entry = 0;
-    if (!meets(nodes_[0].bounds, r.origin, r.direction, inverse, r.t_min, r.t_max, root_entry)) return;
-    push({0, root_entry});
-    while (top > 0 || !spill.empty()) {
-      const Entry e = pop();
-      if (!(e.t <= r.t_max)) continue;  // only ever later than the hit found since it was pushed
-      const Node& node = nodes_[e.node];
-      if (node.count > 0) {
-        for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
-          if (at_object(order_[i])) return;
-        }
-        continue;
-      }
-      double t_left = 0, t_right = 0;
-      const bool left = meets(nodes_[node.first].bounds, r.origin, r.direction, inverse, r.t_min, r.t_max, t_left);
-      const bool right = meets(nodes_[node.first + 1].bounds, r.origin, r.direction, inverse, r.t_min, r.t_max, t_right);
-      if (left && right) {
-        const bool left_first = t_left <= t_right;
-        push(left_first ? Entry{node.first + 1, t_right} : Entry{node.first, t_left});
-        push(left_first ? Entry{node.first, t_left} : Entry{node.first + 1, t_right});
-      } else if (left) {
-        push({node.first, t_left});
-      } else if (right) {
-        push({node.first + 1, t_right});
-      }
+  void each_candidate(const Ray& ray, F&& at_object) const {
+    const auto at_item = [&](std::uint32_t position) RAYFORM_INLINE_LAMBDA { return at_object(records_[position]); };
+    detail::SlabRay slab;
+    if (detail::slab_ray(ray, bvh_.extent(), slab)) {
+      bvh_.traverse(ray, slab, at_item);
+    } else {
+      bvh_.each(at_item);
     }
   }
-
-  static constexpr std::uint32_t k_leaf_size = 4;
 
   std::tuple<std::vector<Instance<Sphere>>, std::vector<Instance<Plane>>, std::vector<Instance<Disk>>,
              std::vector<Instance<Box>>, std::vector<Instance<Cylinder>>, std::vector<Instance<Cone>>,
              std::vector<Instance<Mesh>>>
       objects_;
-  std::vector<Ref> refs_;
+  std::vector<Record> records_;  ///< the BVH's objects, in its leaf order
   std::vector<ObjectId> unbounded_;
-  std::vector<Node> nodes_;
-  std::vector<ObjectId> order_;
+  detail::WideBvh bvh_;
   bool built_ = true;
 };
 
