@@ -12,6 +12,10 @@ target_compile_features(rayform_kernel INTERFACE cxx_std_17)
 # The kernel's error bounds count every rounding: GCC and Clang must not contract a*b + c into
 # an FMA on their own (GNU dialects do by default), so every user of the headers gets this.
 target_compile_options(rayform_kernel INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
+# batch.hpp passes 64-byte vectors between its always-inlined helpers; without AVX-512, GCC
+# notes (as a warning, at the end of each translation unit, past any pragma) that such an
+# argument's ABI differs. No such function is ever called across translation units.
+target_compile_options(rayform_kernel INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-psabi>)
 
 # The certified mode's exact fallback needs Boost.Multiprecision (header-only); it is a target
 # of its own so a plain kernel user does not need Boost.

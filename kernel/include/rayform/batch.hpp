@@ -7,6 +7,7 @@
 #include <immintrin.h>
 #endif
 #include <cstddef>
+#include <cstring>
 #include <optional>
 #include <vector>
 
@@ -51,55 +52,94 @@ struct HitBatch {
 
 namespace detail {
 
-using Lanes = Eigen::Array<double, 8, 1>;
+// Lanes are passed by value between always-inlined functions only; without AVX-512 GCC and
+// Clang warn that such a 64-byte vector argument's ABI differs, which cannot matter here.
+#if defined(__GNUC__) || defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
+/// Rays per step: one vector register of doubles, eight with AVX-512, four otherwise (chosen at
+/// build time, by the compiler's target).
+#if defined(__AVX512F__)
+inline constexpr int k_lanes = 8;
+#else
+inline constexpr int k_lanes = 4;
+#endif
+
+/// k_lanes doubles in one vector (GCC and Clang vector extensions): arithmetic, comparisons
+/// and `mask ? a : b` selects compile to one AVX-512 or AVX register, and to lane-by-lane code
+/// without AVX.
+using Lanes = double __attribute__((vector_size(8 * k_lanes)));
+/// A comparison's result: all bits set in a lane where it holds, none where it fails.
+using LaneMask = long long __attribute__((vector_size(8 * k_lanes)));
+
+RAYFORM_INLINE Lanes load_lanes(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+RAYFORM_INLINE void store_lanes(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
+RAYFORM_INLINE Lanes broadcast(double x) { return Lanes{} + x; }
+/// Whether any lane of the mask is set.
+RAYFORM_INLINE bool any(LaneMask m) {
+#if defined(__AVX512F__)
+  return _mm512_test_epi64_mask(reinterpret_cast<__m512i>(m), reinterpret_cast<__m512i>(m)) != 0;
+#elif defined(__AVX__)
+  return _mm256_movemask_pd(reinterpret_cast<__m256d>(m)) != 0;
+#else
+  long long bits = 0;
+  for (int k = 0; k < k_lanes; ++k) bits |= m[k];
+  return bits != 0;
+#endif
+}
+/// Each lane's small integer value (0 to 255) stored as one byte.
+RAYFORM_INLINE void store_bytes(unsigned char* p, LaneMask values) {
+#if defined(__AVX512F__)
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(p), _mm512_cvtepi64_epi8(reinterpret_cast<__m512i>(values)));
+#else
+  for (int k = 0; k < k_lanes; ++k) p[k] = static_cast<unsigned char>(values[k]);
+#endif
+}
 
 /// a·b + c lane by lane as fast_mul_add does: one rounding where the CPU has FMA (the vector
 /// FMA instruction; std::fma in a loop is not vectorised, errno), a·b + c elsewhere.
-RAYFORM_INLINE Lanes fma_lanes(const Lanes& a, const Lanes& b, const Lanes& c) {
-#if defined(__AVX512F__) && defined(__FMA__)
-  Lanes r;
-  _mm512_storeu_pd(r.data(), _mm512_fmadd_pd(_mm512_loadu_pd(a.data()), _mm512_loadu_pd(b.data()), _mm512_loadu_pd(c.data())));
-  return r;
+RAYFORM_INLINE Lanes fma_lanes(Lanes a, Lanes b, Lanes c) {
+#if defined(__AVX512F__)
+  return _mm512_fmadd_pd(a, b, c);
 #elif defined(__AVX__) && defined(__FMA__)
-  Lanes r;
-  for (int h = 0; h < 8; h += 4) {
-    _mm256_storeu_pd(r.data() + h, _mm256_fmadd_pd(_mm256_loadu_pd(a.data() + h), _mm256_loadu_pd(b.data() + h),
-                                                   _mm256_loadu_pd(c.data() + h)));
-  }
-  return r;
+  return _mm256_fmadd_pd(a, b, c);
 #else
   Lanes r;
-  for (int k = 0; k < 8; ++k) r[k] = fast_mul_add(a[k], b[k], c[k]);
+  for (int k = 0; k < k_lanes; ++k) r[k] = fast_mul_add(a[k], b[k], c[k]);
   return r;
 #endif
 }
-/// √x lane by lane, correctly rounded as std::sqrt is. Not Eigen's Array::sqrt: under its
-/// default EIGEN_FAST_MATH it computes double square roots from an approximate reciprocal
-/// square root (measured: 4·10⁵ of 8·10⁵ lanes off by an ulp).
-RAYFORM_INLINE Lanes sqrt_lanes(const Lanes& x) {
-  Lanes r;
+/// √x lane by lane, correctly rounded as std::sqrt is (the vector square-root instruction).
+RAYFORM_INLINE Lanes sqrt_lanes(Lanes x) {
 #if defined(__AVX512F__)
-  _mm512_storeu_pd(r.data(), _mm512_sqrt_pd(_mm512_loadu_pd(x.data())));
+  return _mm512_sqrt_pd(x);
 #elif defined(__AVX__)
-  _mm256_storeu_pd(r.data(), _mm256_sqrt_pd(_mm256_loadu_pd(x.data())));
-  _mm256_storeu_pd(r.data() + 4, _mm256_sqrt_pd(_mm256_loadu_pd(x.data() + 4)));
+  return _mm256_sqrt_pd(x);
 #else
-  for (int k = 0; k < 8; ++k) r[k] = std::sqrt(x[k]);
-#endif
+  Lanes r;
+  for (int k = 0; k < k_lanes; ++k) r[k] = std::sqrt(x[k]);
   return r;
+#endif
 }
 
 /// One row of apply_linear on lanes: r2·z + (r1·y + r0·x), fused as there.
-RAYFORM_INLINE Lanes linear_lanes(const double (&row)[3], const Lanes& x, const Lanes& y, const Lanes& z) {
-  return fma_lanes(Lanes::Constant(row[2]), z, fma_lanes(Lanes::Constant(row[1]), y, row[0] * x));
+RAYFORM_INLINE Lanes linear_lanes(const double (&row)[3], Lanes x, Lanes y, Lanes z) {
+  return fma_lanes(broadcast(row[2]), z, fma_lanes(broadcast(row[1]), y, row[0] * x));
 }
 
 /// The batch loop for one way of taking rays to object space and normals back: Move 0 keeps
 /// the ray (identity), 1 adds the translation, 2 applies M⁻¹; Normal 0 keeps the object
 /// normal, 1 applies M's linear part (rigid, similarity), 2 the inverse transpose (affine).
-/// Eight rays at a time in Eigen arrays, whose comparisons and selects Eigen evaluates with
-/// vector compare and blend instructions (the compiler's own vectoriser would not if-convert
-/// them under -ftrapping-math); the rest one by one with the scalar kernel.
+/// k_lanes rays at a time in Lanes, the scalar kernel's branches as selects; the far root's
+/// division is done only for blocks where some lane needs it, as the scalar kernel does it
+/// only for rays that need it. Lanes the vector code does not cover are redone one by one with
+/// the scalar kernel.
 template <int Move, int Normal>
 void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, HitBatch& out) {
   const Transform& m = instance.world_from_object;
@@ -112,12 +152,12 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
       nm[i][j] = Normal == 2 ? g(j, i) : f(i, j);
     }
   }
-  const std::size_t n = rays.size(), blocks = n / 8 * 8;
-  const auto load = [](const std::vector<double>& v, std::size_t i) { return Eigen::Map<const Lanes>(v.data() + i); };
-  for (std::size_t i = 0; i < blocks; i += 8) {
-    const Lanes ox = load(rays.ox, i), oy = load(rays.oy, i), oz = load(rays.oz, i);
-    const Lanes dx = load(rays.dx, i), dy = load(rays.dy, i), dz = load(rays.dz, i);
-    const Lanes t_min = load(rays.t_min, i), t_max = load(rays.t_max, i);
+  const std::size_t n = rays.size(), blocks = n / k_lanes * k_lanes;
+  const Lanes zero = broadcast(0);
+  for (std::size_t i = 0; i < blocks; i += k_lanes) {
+    const Lanes ox = load_lanes(&rays.ox[i]), oy = load_lanes(&rays.oy[i]), oz = load_lanes(&rays.oz[i]);
+    const Lanes dx = load_lanes(&rays.dx[i]), dy = load_lanes(&rays.dy[i]), dz = load_lanes(&rays.dz[i]);
+    const Lanes t_min = load_lanes(&rays.t_min[i]), t_max = load_lanes(&rays.t_max[i]);
     Lanes o0 = ox, o1 = oy, o2 = oz, v0 = dx, v1 = dy, v2 = dz;
     if constexpr (Move == 1) {
       o0 = ox + g(0, 3);
@@ -137,16 +177,24 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
     const Lanes discriminant = a - ((cx * cx + cy * cy) + cz * cz);
     const Lanes b = -((o0 * v0 + o1 * v1) + o2 * v2);
     const Lanes c = ((o0 * o0 + o1 * o1) + o2 * o2) - 1.0;
-    const Lanes root = sqrt_lanes(discriminant.max(0.0));
+    const LaneMask real = discriminant >= 0;
+    const Lanes root = sqrt_lanes(real ? discriminant : zero);
     // copysign(root, b) for b ≠ 0; the lanes with b = ±0 (where the sign bit decides) are
     // redone by the scalar kernel below.
-    const Lanes q = (b > 0).select(b + root, b - root);
-    const Lanes c_q = c / q, q_a = q / a;
-    const Lanes near = (q > 0).select(c_q, q_a), far = (q > 0).select(q_a, c_q);
-    const auto near_in = (near > t_min) && (near < t_max);
-    const auto far_in = (far > t_min) && (far < t_max);
-    const Lanes t = near_in.select(near, far);
-    const auto found = (discriminant >= 0) && (near_in || far_in);
+    const LaneMask positive = b > 0;
+    const Lanes q = positive ? b + root : b - root;
+    const LaneMask q_positive = q > 0;
+    // The near root is c/q for q > 0 and q/a for q < 0: one division picks its operands.
+    const Lanes near = (q_positive ? c : q) / (q_positive ? q : a);
+    const LaneMask near_in = (near > t_min) & (near < t_max);
+    Lanes t = near;
+    LaneMask found = real & near_in;
+    if (any(real & ~near_in)) {
+      const Lanes far = (q_positive ? q : c) / (q_positive ? a : q);
+      const LaneMask far_in = (far > t_min) & (far < t_max);
+      t = near_in ? near : far;
+      found = real & (near_in | far_in);
+    }
     // The object point (the sphere's normal) and the world point, one FMA each, as `at`.
     const Lanes p0 = fma_lanes(t, v0, o0), p1 = fma_lanes(t, v1, o1), p2 = fma_lanes(t, v2, o2);
     Lanes w0 = p0, w1 = p1, w2 = p2;
@@ -159,17 +207,16 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
     const Lanes length = sqrt_lanes(squared);
     // Lanes for the scalar kernel: b = ±0 or q = 0 (the double root at t = 0 and the sign of
     // zero), and normals outside unit_vector's fast range.
-    const auto redo = (b == 0) || (q == 0) || !((squared > 0x1p-1000) && (squared < 0x1p1000));
-    const auto store = [&](std::vector<double>& v, const Lanes& value) { Eigen::Map<Lanes>(v.data() + i) = value; };
-    store(out.t, t);
-    store(out.px, fma_lanes(t, dx, ox));
-    store(out.py, fma_lanes(t, dy, oy));
-    store(out.pz, fma_lanes(t, dz, oz));
-    store(out.nx, w0 / length);
-    store(out.ny, w1 / length);
-    store(out.nz, w2 / length);
-    const Lanes code = redo.select(Lanes::Constant(2), found.select(Lanes::Constant(1), Lanes::Zero()));
-    for (int k = 0; k < 8; ++k) out.hit[i + static_cast<std::size_t>(k)] = static_cast<unsigned char>(code[k]);
+    const LaneMask redo = (b == 0) | (q == 0) | ~((squared > 0x1p-1000) & (squared < 0x1p1000));
+    store_lanes(&out.t[i], t);
+    store_lanes(&out.px[i], fma_lanes(t, dx, ox));
+    store_lanes(&out.py[i], fma_lanes(t, dy, oy));
+    store_lanes(&out.pz[i], fma_lanes(t, dz, oz));
+    store_lanes(&out.nx[i], w0 / length);
+    store_lanes(&out.ny[i], w1 / length);
+    store_lanes(&out.nz[i], w2 / length);
+    // 2: redo, 1: hit, 0: miss (found and redo are all ones or zeros per lane).
+    store_bytes(&out.hit[i], (redo & 2) | (~redo & found & 1));
   }
   for (std::size_t j = 0; j < n; ++j) {
     if (j < blocks && out.hit[j] != 2) continue;
@@ -186,17 +233,21 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
   }
 }
 
+#if defined(__GNUC__) || defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
 }  // namespace detail
 
-/// The closest hit of every ray of `rays` with a transformed sphere: eight rays at a time in
-/// SIMD lanes, the scalar kernel's arithmetic (to_object_space, unit_sphere_nearest_root, at,
-/// normal_to_world) with its branches as vector selects, the same operations in the same
-/// order, so each answer is bit-identical to intersect(instance, rays[i]) (the object point is
-/// not reported); tests/test_batch.cpp checks it. The vector width is the build's (AVX-512 or
-/// AVX2 with FMA under -march=native, as rayform's own targets build; Eigen's packets and a
-/// few intrinsics), chosen at build time; without AVX the same code runs lane by lane.
-/// Measured in `rayform bench`: 1.4× (identity) to 1.8× (affine) the scalar kernel on the
-/// same rays; five vector divisions per eight rays, kept for bit-identity, bound it.
+/// The closest hit of every ray of `rays` with a transformed sphere: k_lanes rays at a time in
+/// SIMD lanes (eight with AVX-512, four with AVX2; the build's target decides, and rayform's own
+/// targets build with -march=native), the scalar kernel's arithmetic (to_object_space,
+/// unit_sphere_nearest_root, at, normal_to_world) with its branches as vector selects, the same
+/// operations in the same order, so each answer is bit-identical to intersect(instance,
+/// rays[i]) (the object point is not reported); tests/test_batch.cpp checks it. Without AVX
+/// the same code runs lane by lane. Measured in `rayform bench` (AVX-512): 3.7× (translation)
+/// to 4.7× (similarity) the scalar kernel's throughput on the same rays; see
+/// docs/performance.md.
 inline void intersect_batch(const Instance<Sphere>& instance, const RayBatch& rays, HitBatch& out) {
   out.resize(rays.size());
   switch (instance.world_from_object.kind()) {

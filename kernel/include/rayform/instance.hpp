@@ -45,18 +45,18 @@ RAYFORM_INLINE Eigen::Vector3d apply_linear_transposed(const Eigen::Matrix4d& m,
 /// an addition (bit-identical to the general path: the general path adds exact zeros).
 template <class M>
 RAYFORM_INLINE Ray to_object_space(TransformKind kind, const M& inverse, const Ray& ray) {
-  const Eigen::Vector3d translation(inverse(0, 3), inverse(1, 3), inverse(2, 3));
+  const auto translation = [&] { return Eigen::Vector3d(inverse(0, 3), inverse(1, 3), inverse(2, 3)); };
   switch (kind) {
     case TransformKind::identity:
       return ray;
     case TransformKind::translation:
-      return {ray.origin + translation, ray.direction, ray.t_min, ray.t_max};
+      return {ray.origin + translation(), ray.direction, ray.t_min, ray.t_max};
     default:
-      return {apply_linear(inverse, ray.origin) + translation, apply_linear(inverse, ray.direction), ray.t_min,
+      return {apply_linear(inverse, ray.origin) + translation(), apply_linear(inverse, ray.direction), ray.t_min,
               ray.t_max};
   }
 }
-RAYFORM_INLINE Ray to_object_space(const Transform& transform, const Ray& ray) {
+inline Ray to_object_space(const Transform& transform, const Ray& ray) {
   return to_object_space(transform.kind(), transform.object_from_world(), ray);
 }
 
