@@ -60,17 +60,26 @@ inline Ray to_object_space(const Transform& transform, const Ray& ray) {
   return to_object_space(transform.kind(), transform.object_from_world(), ray);
 }
 
-/// n/|n|, also when |n|² would overflow or underflow: outside [2^-1000, 2^1000] the vector is
-/// first scaled by a power of two (exact), so huge and tiny normals still come out unit.
-inline Eigen::Vector3d unit_vector(const Eigen::Vector3d& n) {
+namespace detail {
+/// unit_vector's rare path, out of line: n scaled by a power of two first (exact), so that
+/// |n|² neither overflows nor underflows. 0 or NaN components give NaN.
+[[gnu::noinline, gnu::cold]] inline Eigen::Vector3d unit_vector_rescaled(const Eigen::Vector3d& n) {
   const double squared = n.x() * n.x() + n.y() * n.y() + n.z() * n.z();
-  if (squared > 0x1p-1000 && squared < 0x1p1000) return n / std::sqrt(squared);
   const double largest = n.cwiseAbs().maxCoeff();
   if (!(largest > 0) || !std::isfinite(largest)) return n / std::sqrt(squared);  // 0 or NaN: NaN
   // ldexp on each component: 2^-ilogb itself overflows for a subnormal largest component.
   const int exponent = std::ilogb(largest);
   const Eigen::Vector3d scaled = n.unaryExpr([exponent](double x) { return std::ldexp(x, -exponent); });
   return scaled / scaled.norm();
+}
+}  // namespace detail
+
+/// n/|n|, also when |n|² would overflow or underflow: outside [2^-1000, 2^1000] the vector is
+/// first scaled by a power of two (exact), so huge and tiny normals still come out unit.
+RAYFORM_INLINE Eigen::Vector3d unit_vector(const Eigen::Vector3d& n) {
+  const double squared = n.x() * n.x() + n.y() * n.y() + n.z() * n.z();
+  if (squared > 0x1p-1000 && squared < 0x1p1000) return n / std::sqrt(squared);
+  return detail::unit_vector_rescaled(n);
 }
 
 /// An object-space normal taken to world space and normalised. The general rule is the inverse
