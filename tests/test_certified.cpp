@@ -112,3 +112,51 @@ TEST_CASE("Certified, the error of the kernel's own inverse is inside the enclos
   CHECK(hits > 300);
   CHECK(decided > 300);  // the filter decides them: the test is about its enclosures
 }
+
+TEST_CASE("Certified, the sphere's static filter: its decisions are the reference's and its enclosures hold",
+          "[certified][reference]") {
+  // The filter alone, on every family: whatever it decides must be right, and it must decide
+  // nearly every benign case (else the ball filter does the work and the mode is slow).
+  long decided = 0, benign = 0, benign_decided = 0;
+  for (const std::string& family : cases::suite_names()) {
+    for (const cases::Case& c : cases::suite_cases(family, "sphere", 1500, 20261224)) {
+      const CertifiedInstance<Sphere> prepared = certify(Instance{Sphere{}, c.transform});
+      if (!prepared.bound.valid) continue;
+      const Ray object_ray = to_object_space(c.transform, c.ray);
+      const detail::ObjectRayRadii r = detail::radii(c.ray, prepared.bound);
+      const detail::SphereFilter f = detail::sphere_static_filter(object_ray, r.origin, r.direction);
+      if (family == "benign") ++benign;
+      if (f.outcome == detail::SphereFilter::Outcome::undecided) continue;
+      ++decided;
+      if (family == "benign") ++benign_decided;
+      const auto exact = cases::exact_answer(c);
+      CAPTURE(family, c.ray.origin.transpose(), c.ray.direction.transpose(), f.t, f.error);
+      REQUIRE((f.outcome == detail::SphereFilter::Outcome::hit) == exact.hit.has_value());
+      if (!exact.hit) continue;
+      REQUIRE(f.t - f.error <= exact.hit->t_floor);
+      REQUIRE(f.t + f.error >= exact.hit->t_ceil);
+      const std::optional<Hit> fast = intersect(Instance{Sphere{}, c.transform}, c.ray);
+      REQUIRE(fast.has_value());
+      REQUIRE(fast->t == f.t);
+    }
+  }
+  CHECK(decided > 6000);
+  CHECK(benign_decided >= benign - 1);
+}
+
+TEST_CASE("Certified, reciprocal_bound is an upper bound on 1/|x| within a factor 2", "[certified]") {
+  std::mt19937_64 random(20261225);
+  std::uniform_int_distribution<int> exponent(-1021, 1022);
+  std::uniform_real_distribution<double> mantissa(1, 2);
+  for (int i = 0; i < 100000; ++i) {
+    const double x = std::ldexp(mantissa(random), exponent(random)) * (i % 2 ? -1 : 1);
+    const double r = detail::reciprocal_bound(x);
+    CAPTURE(x, r);
+    REQUIRE(r * std::abs(x) >= 1);  // r·|x| is exact: r is a power of two and no overflow
+    REQUIRE(r * std::abs(x) < 2);
+  }
+  CHECK(std::isinf(detail::reciprocal_bound(0)));
+  CHECK(std::isinf(detail::reciprocal_bound(0x1p-1060)));
+  CHECK(std::isinf(detail::reciprocal_bound(std::numeric_limits<double>::quiet_NaN())));
+  CHECK(detail::reciprocal_bound(0x1.8p1023) * 0x1.8p1023 >= 1);
+}

@@ -9,6 +9,7 @@
 #include "rayform/ball.hpp"
 #include "rayform/certified_exact.hpp"
 #include "rayform/interval.hpp"
+#include "rayform/static_filter.hpp"
 
 namespace rayform {
 
@@ -81,13 +82,22 @@ inline ObjectRayBound object_ray_bound(const Transform& m) {
 
 namespace detail {
 
-/// The ball ray: the fast kernel's object ray as midpoints, the bound as radii.
-inline BasicRay<Ball> enclose(const Ray& object_ray, const Ray& world_ray, const ObjectRayBound& bound) {
+/// How far each component of the fast kernel's object ray may be from the exact object ray's:
+/// origin, then direction.
+struct ObjectRayRadii {
+  double origin = 0, direction = 0;
+};
+RAYFORM_INLINE ObjectRayRadii radii(const Ray& world_ray, const ObjectRayBound& bound) {
   const auto radius = [](double scale, double norm, double offset) {
     return scale == 0 && offset == 0 ? 0.0 : widen(scale * norm + offset);
   };
-  const double ro = radius(bound.origin_scale, world_ray.origin.cwiseAbs().maxCoeff(), bound.origin_offset);
-  const double rv = radius(bound.direction_scale, world_ray.direction.cwiseAbs().maxCoeff(), 0);
+  return {radius(bound.origin_scale, world_ray.origin.cwiseAbs().maxCoeff(), bound.origin_offset),
+          radius(bound.direction_scale, world_ray.direction.cwiseAbs().maxCoeff(), 0)};
+}
+
+/// The ball ray: the fast kernel's object ray as midpoints, the bound as radii.
+inline BasicRay<Ball> enclose(const Ray& object_ray, const ObjectRayRadii& radii) {
+  const double ro = radii.origin, rv = radii.direction;
   BasicRay<Ball> r;
   for (int i = 0; i < 3; ++i) {
     r.origin[i] = Ball(object_ray.origin[i], ro);
@@ -198,9 +208,22 @@ CertifiedAnswer intersect_certified(const CertifiedInstance<Shape>& prepared, co
   const Transform& m = prepared.instance.world_from_object;
   try {
     if (!prepared.bound.valid) throw Undecided();
-    const Ray object_ray = to_object_space(m, ray);
-    const auto h = detail::ball_intersect(prepared.instance.shape, detail::enclose(object_ray, ray, prepared.bound));
+    const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
+    const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound);
     CertifiedAnswer answer;
+    if constexpr (std::is_same_v<Shape, Sphere>) {
+      // First the static filter: the fast kernel's doubles and a bound; balls only when it
+      // cannot decide.
+      const detail::SphereFilter f = detail::sphere_static_filter(object_ray, radii.origin, radii.direction);
+      if (f.outcome == detail::SphereFilter::Outcome::miss) return answer;
+      if (f.outcome == detail::SphereFilter::Outcome::hit) {
+        answer.t_lo = detail::down(f.t - f.error);
+        answer.t_hi = detail::up(f.t + f.error);
+        answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, f.point), f.point};
+        return answer;
+      }
+    }
+    const auto h = detail::ball_intersect(prepared.instance.shape, detail::enclose(object_ray, radii));
     if (!h) return answer;
     const double t = h->t.m;
     answer.t_lo = h->t.lo();

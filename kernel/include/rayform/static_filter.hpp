@@ -1,0 +1,135 @@
+// The certified mode's first stage for the sphere: the fast kernel's own doubles and an error
+// bound of a few multiply-adds per decision (a static filter, after CGAL's), no ball arithmetic.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#include "rayform/config.hpp"
+#include "rayform/instance.hpp"
+#include "rayform/shapes/sphere.hpp"
+
+namespace rayform::detail {
+
+/// An upper bound on 1/|x| from x's exponent alone (at most twice 1/|x|): 2^(1023 − e) for a
+/// normal x with biased exponent e, as |x| ≥ 2^(e − 1023). +∞ for 0, subnormals, ∞ and NaN,
+/// so that a bound using it never decides.
+RAYFORM_INLINE double reciprocal_bound(double x) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &x, sizeof bits);
+  const std::uint64_t e = (bits >> 52) & 0x7FF;
+  if (e == 0 || e == 0x7FF) return std::numeric_limits<double>::infinity();
+  const std::uint64_t r = (2046 - std::min<std::uint64_t>(e, 2045)) << 52;  // |x| ≥ 2^1023: 2^-1022
+  double out = 0;
+  std::memcpy(&out, &r, sizeof out);
+  return out;
+}
+
+/// What the sphere's static filter concluded.
+struct SphereFilter {
+  enum class Outcome { undecided, miss, hit } outcome = Outcome::undecided;
+  double t = 0;      ///< the fast kernel's t (a hit)
+  double error = 0;  ///< |t − t_exact| ≤ error (a hit)
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< the fast kernel's object point (a hit)
+};
+
+/// The fast kernel's unit-sphere computation on the object ray (õ, ṽ) it computed, with a
+/// bound on how far each quantity is from its value on the exact object ray (o*, v*), where
+/// |õ_i − o*_i| ≤ ro and |ṽ_i − v*_i| ≤ rv for every i. Derived in docs/accuracy.md ("the
+/// sphere's static filter"); in short, with n_o = ‖õ‖₁ ≥ |õ|, n_v = ‖ṽ‖₁, d_o = 2·ro ≥ |δo|,
+/// d_v = 2·rv and u = 2^-53:
+/// - a = ṽ·ṽ:           E_a = (2n_v + d_v)·d_v + 4u·ã
+/// - b = −õ·ṽ:          E_b = d_o·n_v + (n_o + d_o)·d_v + 4u·n_o·n_v
+/// - c = õ·õ − 1:       E_c = (2n_o + d_o)·d_o + 5u·(n_o² + 1)
+/// - D = a − |õ × ṽ|²:  E_D = (2n_v + d_v)·d_v + (2n_o·n_v + Δw)·Δw + 9u·(n_v² + (n_o·n_v)²),
+///   Δw = d_o·n_v + n_o·d_v + d_o·d_v ≥ |õ × ṽ − o* × v*|; the rounding part is gamma(8) of
+///   the expression in absolute values (a cross component carries gamma(2), its square
+///   gamma(5), the sum of squares gamma(7), the final subtraction one more)
+/// - s = √D:            E_s = E_D·(1 + u)/s̃ + 2u·s̃   (|√D̃ − √D*| ≤ E_D/√D̃)
+/// - q = b ± s:         E_q = E_b + E_s + 2u·|q̃|   (± is the sign the kernel chose, not b*'s)
+/// - t = x/y (c/q, q/a): E = (E_x + |t̃|·E_y)/(|ỹ| − E_y) + 2u·|t̃|, with |ỹ| ≥ 2E_y so
+///   that 1/(|ỹ| − E_y) ≤ 2/|ỹ| ≤ 2·reciprocal_bound(ỹ).
+/// Each E also gets 2^-1040 for roundings in the subnormal range (absolute, at most 2^-1075
+/// each). Every bound is evaluated in doubles from non-negative terms in fewer than 60
+/// roundings and multiplied by 1 + 2^-45 ≥ 1 + 256u, which covers those roundings and the few
+/// (1 + 2u) factors the derivation drops (|x̃/ỹ| ≤ |t̃|(1 + 2u) and the like). A decision is taken only when the
+/// quantity is farther from its threshold than its bound; otherwise the filter is undecided
+/// and the ball filter runs. NaN and ∞ anywhere leave it undecided.
+RAYFORM_INLINE SphereFilter sphere_static_filter(const Ray& r, double ro, double rv) {
+  using Outcome = SphereFilter::Outcome;
+  constexpr double u = 0x1p-53, tiny = 0x1p-1040, safety = 1 + 0x1p-45;
+  const Eigen::Vector3d& o = r.origin;
+  const Eigen::Vector3d& v = r.direction;
+  SphereFilter out;
+  // The fast kernel's doubles, by its own expressions (unit_sphere_nearest_root).
+  const double discriminant = unit_sphere_discriminant(o, v);
+  const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(o.z());
+  const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z());
+  const double d_o = 2 * ro, d_v = 2 * rv;
+  const double n_ov = n_o * n_v;
+  // The input parts (zero for identity and exact translations, whose object ray is exact).
+  double input_a = 0, input_b = 0, input_c = 0, input_d = 0;
+  if (d_o != 0 || d_v != 0) {
+    const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
+    input_a = (2 * n_v + d_v) * d_v;
+    input_b = d_o * n_v + (n_o + d_o) * d_v;
+    input_c = (2 * n_o + d_o) * d_o;
+    input_d = input_a + (2 * n_ov + dw) * dw;
+  }
+  const double e_d = safety * (input_d + 9 * u * (n_v * n_v + n_ov * n_ov) + tiny);
+  if (discriminant < -e_d) {
+    out.outcome = Outcome::miss;  // no real root: the exact line misses the sphere
+    return out;
+  }
+  if (!(discriminant > e_d)) return out;  // tangency (or NaN): undecided
+  const double a = dot3(v, v);
+  const double b = -dot3(o, v);
+  const double c = dot3(o, o) - 1.0;
+  const double s = std::sqrt(discriminant);
+  const double q = b + std::copysign(s, b);
+  const double e_a = safety * (input_a + 4 * u * a + tiny);
+  const double e_b = safety * (input_b + 4 * u * n_ov + tiny);
+  const double e_c = safety * (input_c + 5 * u * (n_o * n_o + 1) + tiny);
+  const double e_s = safety * (e_d * (1 + u) * reciprocal_bound(s) + 2 * u * s + tiny);
+  const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
+  if (!(std::abs(q) >= 2 * e_q) || !(a >= 2 * e_a)) return out;
+  // x̃/ỹ with its bound; the fast kernel's divisions, only where it does them.
+  const auto ratio_error = [&](double x_over_y, double e_x, double y, double e_y) RAYFORM_INLINE_LAMBDA {
+    const double t = std::abs(x_over_y);
+    return safety * ((e_x + t * e_y) * 2 * reciprocal_bound(y) + 2 * u * t + tiny);
+  };
+  const auto decide = [&](double t, double e) RAYFORM_INLINE_LAMBDA {
+    // 1: t_exact inside (t_min, t_max); 0: outside; −1: undecided.
+    if (t - e > r.t_min && t + e < r.t_max) return 1;
+    if (t + e <= r.t_min || t - e >= r.t_max) return 0;
+    return -1;
+  };
+  // q > 0: near = c/q, far = q/a; q < 0: near = q/a, far = c/q (the exact roots keep this
+  // order: the sign chosen for q, not b's, says which formula is the smaller root).
+  const bool positive = q > 0;
+  const double near = positive ? c / q : q / a;
+  const double e_near = positive ? ratio_error(near, e_c, q, e_q) : ratio_error(near, e_q, a, e_a);
+  double t = near, e = e_near;
+  int inside = decide(near, e_near);
+  if (inside == 0) {
+    const double far = positive ? q / a : c / q;
+    t = far;
+    e = positive ? ratio_error(far, e_q, a, e_a) : ratio_error(far, e_c, q, e_q);
+    inside = decide(far, e);
+  }
+  if (inside < 0) return out;
+  if (inside == 0) {
+    out.outcome = Outcome::miss;  // both exact roots outside (t_min, t_max)
+    return out;
+  }
+  out.outcome = Outcome::hit;
+  out.t = t;
+  out.error = e;
+  out.point = at(r, t);
+  return out;
+}
+
+}  // namespace rayform::detail
