@@ -261,10 +261,14 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
       auto batch = std::make_shared<RayBatch>();
       for (const Case& c : one) batch->push_back(c.ray);
       auto hits = std::make_shared<HitBatch>();
+      // The scalar loop reads its rays as Ray structs, as the `fast` rows do: gathering each
+      // from the eight SoA arrays made it up to 3x slower in some runs (layout-dependent).
+      auto scalar_rays = std::make_shared<std::vector<Ray>>();
+      for (const Case& c : one) scalar_rays->push_back(c.ray);
       const Task scalar{"fast-one", "intersect", [=] {
                           double sink = 0;
-                          for (std::size_t i = 0; i < batch->size(); ++i) {
-                            const auto h = intersect(*instance, (*batch)[i]);
+                          for (const Ray& r : *scalar_rays) {
+                            const auto h = intersect(*instance, r);
                             sink += h ? h->t + h->normal.x() : 0.0;
                           }
                           return sink;
