@@ -85,7 +85,7 @@ RAYFORM_INLINE Eigen::Vector3d unit_vector(const Eigen::Vector3d& n) {
 /// An object-space normal taken to world space and normalised. The general rule is the inverse
 /// transpose (M⁻¹)ᵀ·n; when M's linear part is s·Q with Q orthogonal, (M⁻¹)ᵀ = Q/s points the
 /// same way as M = s·Q, so M's own linear part serves and no transpose is read.
-RAYFORM_INLINE Eigen::Vector3d normal_to_world(const Transform& transform, const Eigen::Vector3d& normal) {
+inline Eigen::Vector3d normal_to_world(const Transform& transform, const Eigen::Vector3d& normal) {
   switch (transform.kind()) {
     case TransformKind::identity:
     case TransformKind::translation:
