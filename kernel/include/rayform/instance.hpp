@@ -8,6 +8,7 @@
 #include "rayform/config.hpp"
 #include "rayform/hit.hpp"
 #include "rayform/object_hit.hpp"
+#include "rayform/shapes/sphere.hpp"
 #include "rayform/transform.hpp"
 
 namespace rayform {
@@ -135,6 +136,15 @@ std::optional<Hit> intersect(const Instance<Shape>& instance, const Ray& ray) {
   if (!found) return std::nullopt;
   return Hit{found->t, at(ray, found->t), normal_to_world(instance.world_from_object, found->normal),
              found->point};
+}
+/// The sphere, the same computation written without the ObjectHit in between (whose normal is
+/// its point): the same answer bit for bit, about a nanosecond less.
+inline std::optional<Hit> intersect(const Instance<Sphere>& instance, const Ray& ray) {
+  const Ray r = to_object_space(instance.world_from_object, ray);
+  const std::optional<double> t = unit_sphere_nearest_root(r.origin, r.direction, r.t_min, r.t_max);
+  if (!t) return std::nullopt;
+  const Eigen::Vector3d point = at(r, *t);
+  return Hit{*t, at(ray, *t), normal_to_world(instance.world_from_object, point), point};
 }
 
 /// World space: whether any hit lies in (t_min, t_max). No point, no normal.
