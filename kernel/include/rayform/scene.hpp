@@ -124,7 +124,8 @@ RAYFORM_INLINE std::optional<double> nearest_t(const Shape& shape, TransformKind
 
 /// Many transformed objects of mixed primitive types. Objects are stored per type, so a test
 /// is a direct call of that type's kernel (a switch on the type, no virtual call); `build`
-/// makes a four-wide BVH over their world bounds (detail::WideBvh). Planes, being unbounded,
+/// makes a wide BVH over their world bounds (detail::WideBvh: eight children a node with
+/// AVX-512, four otherwise). Planes, being unbounded,
 /// stay outside it and are tested on every ray, as are objects whose bounds reach beyond the
 /// traversal's range (k_traversal_limit); a ray outside that range is tested against every
 /// object.
@@ -151,6 +152,7 @@ class Scene {
       return visit<I + 1>(id, std::forward<F>(f));
     }
   }
+
  public:
 
   template <class Shape>
@@ -231,8 +233,11 @@ class Scene {
       return consider(record.id, nearest_t_of(record, ray));
     });
     if (!best_t) return std::nullopt;
-    // The full hit of the one object found: the same computation, so the same t.
-    return SceneHit{*intersect_object(best, ray), best};
+    // The full hit of the one object found: the same computation, so the same t. (Were the
+    // headers built with FP contraction on, against the kernel's flags, the two could round
+    // differently; brute force then still gives a consistent answer.)
+    if (const std::optional<Hit> h = intersect_object(best, ray)) return SceneHit{*h, best};
+    return intersect_brute_force(ray);
   }
 
   bool occluded_built(const Ray& ray) const {
