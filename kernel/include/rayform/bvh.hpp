@@ -403,34 +403,34 @@ class WideBvh {
   /// The wide node for binary node `b` (and, recursively, its subtree); returns its index.
   std::uint32_t collapse(const std::vector<Binary>& binary, std::uint32_t b) {
     std::array<std::uint32_t, k_bvh_width> kids{};
-    int k = 0;
+    std::size_t k = 0;
     if (binary[b].count > 0) {
       kids[k++] = b;  // a leaf root: one leaf child
     } else {
       kids[k++] = binary[b].first;
       kids[k++] = binary[b].first + 1;
     }
-    while (k < k_bvh_width) {
-      int open = -1;
+    while (k < kids.size()) {
+      std::size_t open = kids.size();
       double area = -1;
-      for (int j = 0; j < k; ++j) {
-        const Binary& c = binary[kids[static_cast<std::size_t>(j)]];
+      for (std::size_t j = 0; j < k; ++j) {
+        const Binary& c = binary[kids[j]];
         if (c.count == 0 && c.bounds.half_area() > area) {
           area = c.bounds.half_area();
           open = j;
         }
       }
-      if (open < 0) break;
-      const std::uint32_t opened = kids[static_cast<std::size_t>(open)];
-      kids[static_cast<std::size_t>(open)] = binary[opened].first;
-      kids[static_cast<std::size_t>(k++)] = binary[opened].first + 1;
+      if (open == kids.size()) break;
+      const std::uint32_t opened = kids[open];
+      kids[open] = binary[opened].first;
+      kids[k++] = binary[opened].first + 1;
     }
     const auto index = static_cast<std::uint32_t>(nodes_.size());
     nodes_.emplace_back();
-    for (int j = 0; j < k; ++j) {
-      const Binary& c = binary[kids[static_cast<std::size_t>(j)]];
+    for (std::size_t j = 0; j < k; ++j) {
+      const Binary& c = binary[kids[j]];
       // Children are collapsed first: nodes_ may grow, so the node is written afterwards.
-      const std::uint32_t first = c.count > 0 ? c.first : collapse(binary, kids[static_cast<std::size_t>(j)]);
+      const std::uint32_t first = c.count > 0 ? c.first : collapse(binary, kids[j]);
       WideNode& n = nodes_[index];
       for (int i = 0; i < 3; ++i) {
         n.bound[0][i][j] = c.bounds.lo[i];
