@@ -124,14 +124,14 @@ TEST_CASE("Certified, the sphere's static filter: its decisions are the referenc
       if (!prepared.bound.valid) continue;
       const Ray object_ray = to_object_space(c.transform, c.ray);
       const detail::ObjectRayRadii r = detail::radii(c.ray, prepared.bound);
-      const detail::SphereFilter f = detail::sphere_static_filter(object_ray, r.origin, r.direction);
+      const detail::StaticFilter f = detail::sphere_static_filter(object_ray, r.origin, r.direction);
       if (family == "benign") ++benign;
-      if (f.outcome == detail::SphereFilter::Outcome::undecided) continue;
+      if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
       ++decided;
       if (family == "benign") ++benign_decided;
       const auto exact = cases::exact_answer(c);
       CAPTURE(family, c.ray.origin.transpose(), c.ray.direction.transpose(), f.t, f.error);
-      REQUIRE((f.outcome == detail::SphereFilter::Outcome::hit) == exact.hit.has_value());
+      REQUIRE((f.outcome == detail::StaticFilter::Outcome::hit) == exact.hit.has_value());
       if (!exact.hit) continue;
       REQUIRE(f.t - f.error <= exact.hit->t_floor);
       REQUIRE(f.t + f.error >= exact.hit->t_ceil);
@@ -159,4 +159,40 @@ TEST_CASE("Certified, reciprocal_bound is an upper bound on 1/|x| within a facto
   CHECK(std::isinf(detail::reciprocal_bound(0x1p-1060)));
   CHECK(std::isinf(detail::reciprocal_bound(std::numeric_limits<double>::quiet_NaN())));
   CHECK(detail::reciprocal_bound(0x1.8p1023) * 0x1.8p1023 >= 1);
+}
+
+TEST_CASE("Certified, the plane's and the disk's static filter: right decisions, enclosures that hold",
+          "[certified][reference]") {
+  for (const std::string shape : {"plane", "disk"}) {
+    long decided = 0, benign = 0, benign_decided = 0;
+    for (const std::string& family : cases::suite_names()) {
+      for (const cases::Case& c : cases::suite_cases(family, shape, 1000, 20261226)) {
+        const Transform& m = c.transform;
+        const ObjectRayBound bound = object_ray_bound(m);
+        if (!bound.valid) continue;
+        const Ray object_ray = to_object_space(m, c.ray);
+        const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
+        const detail::StaticFilter f = shape == "plane"
+                                           ? detail::planar_static_filter<false>(object_ray, r.origin, r.direction)
+                                           : detail::planar_static_filter<true>(object_ray, r.origin, r.direction);
+        if (family == "benign") ++benign;
+        if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
+        ++decided;
+        if (family == "benign") ++benign_decided;
+        const auto exact = cases::exact_answer(c);
+        CAPTURE(shape, family, c.ray.origin.transpose(), c.ray.direction.transpose(), f.t, f.error);
+        REQUIRE((f.outcome == detail::StaticFilter::Outcome::hit) == exact.hit.has_value());
+        if (!exact.hit) continue;
+        REQUIRE(f.t - f.error <= exact.hit->t_floor);
+        REQUIRE(f.t + f.error >= exact.hit->t_ceil);
+        const std::optional<Hit> fast = shape == "plane" ? intersect(Instance{Plane{}, m}, c.ray)
+                                                         : intersect(Instance{Disk{}, m}, c.ray);
+        REQUIRE(fast.has_value());
+        REQUIRE(fast->t == f.t);
+      }
+    }
+    CAPTURE(shape);
+    CHECK(decided > 4000);
+    CHECK(benign_decided >= benign - 1);
+  }
 }

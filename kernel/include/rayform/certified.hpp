@@ -211,15 +211,22 @@ CertifiedAnswer intersect_certified(const CertifiedInstance<Shape>& prepared, co
     const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
     const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound);
     CertifiedAnswer answer;
-    if constexpr (std::is_same_v<Shape, Sphere>) {
+    if constexpr (std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {
       // First the static filter: the fast kernel's doubles and a bound; balls only when it
       // cannot decide.
-      const detail::SphereFilter f = detail::sphere_static_filter(object_ray, radii.origin, radii.direction);
-      if (f.outcome == detail::SphereFilter::Outcome::miss) return answer;
-      if (f.outcome == detail::SphereFilter::Outcome::hit) {
+      detail::StaticFilter f;
+      if constexpr (std::is_same_v<Shape, Sphere>) {
+        f = detail::sphere_static_filter(object_ray, radii.origin, radii.direction);
+      } else {
+        f = detail::planar_static_filter<std::is_same_v<Shape, Disk>>(object_ray, radii.origin, radii.direction);
+      }
+      if (f.outcome == detail::StaticFilter::Outcome::miss) return answer;
+      if (f.outcome == detail::StaticFilter::Outcome::hit) {
         answer.t_lo = detail::down(f.t - f.error);
         answer.t_hi = detail::up(f.t + f.error);
-        answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, f.point), f.point};
+        // The object normal as the fast kernel has it: the sphere's point, the plane's +z.
+        const Eigen::Vector3d normal = std::is_same_v<Shape, Sphere> ? f.point : Eigen::Vector3d::UnitZ();
+        answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, normal), f.point};
         return answer;
       }
     }

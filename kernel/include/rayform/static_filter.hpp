@@ -1,5 +1,6 @@
-// The certified mode's first stage for the sphere: the fast kernel's own doubles and an error
-// bound of a few multiply-adds per decision (a static filter, after CGAL's), no ball arithmetic.
+// The certified mode's first stage for the sphere, the plane and the disk: the fast kernel's own
+// doubles and an error bound of a few multiply-adds per decision (a static filter, after
+// CGAL's), no ball arithmetic.
 #pragma once
 
 #include <algorithm>
@@ -10,6 +11,8 @@
 
 #include "rayform/config.hpp"
 #include "rayform/instance.hpp"
+#include "rayform/shapes/disk.hpp"
+#include "rayform/shapes/plane.hpp"
 #include "rayform/shapes/sphere.hpp"
 
 namespace rayform::detail {
@@ -28,8 +31,8 @@ RAYFORM_INLINE double reciprocal_bound(double x) {
   return out;
 }
 
-/// What the sphere's static filter concluded.
-struct SphereFilter {
+/// What a static filter concluded.
+struct StaticFilter {
   enum class Outcome { undecided, miss, hit } outcome = Outcome::undecided;
   double t = 0;      ///< the fast kernel's t (a hit)
   double error = 0;  ///< |t − t_exact| ≤ error (a hit)
@@ -58,12 +61,12 @@ struct SphereFilter {
 /// (1 + 2u) factors the derivation drops (|x̃/ỹ| ≤ |t̃|(1 + 2u) and the like). A decision is taken only when the
 /// quantity is farther from its threshold than its bound; otherwise the filter is undecided
 /// and the ball filter runs. NaN and ∞ anywhere leave it undecided.
-RAYFORM_INLINE SphereFilter sphere_static_filter(const Ray& r, double ro, double rv) {
-  using Outcome = SphereFilter::Outcome;
+RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double rv) {
+  using Outcome = StaticFilter::Outcome;
   constexpr double u = 0x1p-53, tiny = 0x1p-1040, safety = 1 + 0x1p-45;
   const Eigen::Vector3d& o = r.origin;
   const Eigen::Vector3d& v = r.direction;
-  SphereFilter out;
+  StaticFilter out;
   // The fast kernel's doubles, by its own expressions (unit_sphere_nearest_root).
   const double discriminant = unit_sphere_discriminant(o, v);
   const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(o.z());
@@ -129,6 +132,53 @@ RAYFORM_INLINE SphereFilter sphere_static_filter(const Ray& r, double ro, double
   out.t = t;
   out.error = e;
   out.point = at(r, t);
+  return out;
+}
+
+/// The plane's and the disk's static filter: the fast kernel's t = −õ_z/ṽ_z (plane_crossing)
+/// with E_t = (r_o + |t̃|·r_v)/(|ṽ_z| − r_v) + 2u·|t̃| (a quotient as in the sphere's filter,
+/// |ṽ_z| ≥ 2r_v so that the exact v_z has ṽ_z's sign and 1/(|ṽ_z| − r_v) ≤ 2·reciprocal_bound);
+/// a zero ṽ_z with r_v = 0 is an exact parallel ray (a decided miss). For the disk, the point's
+/// x and y (one FMA each) are within E_p = r_o + |t̃|·r_v + E_t·(|ṽ_i| + r_v) + u·(|p̃_i| + |t̃·ṽ_i|)
+/// (the second u-term for builds without FMA, where the product rounds too) of the
+/// exact point's, so x² + y² is within Σ(2|p̃_i| + E_p)·E_p + 3u·(p̃_x² + p̃_y²): decided inside
+/// the closed disk when the sum plus that is below 1, outside when the sum minus it is above
+/// (rounded sums compare correctly with the strict tests: rounding is monotone and 1 is a
+/// double). Same safety factor and subnormal term as the sphere's.
+template <bool Disk>
+RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double rv) {
+  using Outcome = StaticFilter::Outcome;
+  constexpr double u = 0x1p-53, tiny = 0x1p-1040, safety = 1 + 0x1p-45;
+  StaticFilter out;
+  const double vz = r.direction.z();
+  if (vz == 0 && rv == 0) {
+    out.outcome = Outcome::miss;  // exactly parallel (or in the plane): the kernel's miss
+    return out;
+  }
+  if (!(std::abs(vz) >= 2 * rv) || vz == 0) return out;
+  const double t = plane_crossing(r, 0.0);
+  const double at_ = std::abs(t);
+  const double e = safety * ((ro + at_ * rv) * 2 * reciprocal_bound(vz) + 2 * u * at_ + tiny);
+  if (!(t - e > r.t_min && t + e < r.t_max)) {
+    if (t + e <= r.t_min || t - e >= r.t_max) out.outcome = Outcome::miss;
+    return out;  // else undecided
+  }
+  const Eigen::Vector3d p = point_on_plane(r, t, 0.0);
+  if constexpr (Disk) {
+    const double ex = safety * (ro + at_ * rv + e * (std::abs(r.direction.x()) + rv) + u * (std::abs(p.x()) + at_ * std::abs(r.direction.x())) + tiny);
+    const double ey = safety * (ro + at_ * rv + e * (std::abs(r.direction.y()) + rv) + u * (std::abs(p.y()) + at_ * std::abs(r.direction.y())) + tiny);
+    const double sum = p.x() * p.x() + p.y() * p.y();
+    const double e_sum = safety * ((2 * std::abs(p.x()) + ex) * ex + (2 * std::abs(p.y()) + ey) * ey + 3 * u * sum + tiny);
+    if (sum - e_sum > 1) {
+      out.outcome = Outcome::miss;
+      return out;
+    }
+    if (!(sum + e_sum < 1)) return out;  // the rim: undecided
+  }
+  out.outcome = Outcome::hit;
+  out.t = t;
+  out.error = e;
+  out.point = p;
   return out;
 }
 
