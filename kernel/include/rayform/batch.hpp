@@ -245,8 +245,8 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
 /// unit_sphere_nearest_root, at, normal_to_world) with its branches as vector selects, the same
 /// operations in the same order, so each answer is bit-identical to intersect(instance,
 /// rays[i]) (the object point is not reported); tests/test_batch.cpp checks it. Without AVX
-/// the same code runs lane by lane. Measured in `rayform bench` (AVX-512): 3.7× (translation)
-/// to 4.7× (similarity) the scalar kernel's throughput on the same rays; see
+/// the same code runs lane by lane. Measured in `rayform bench` (AVX-512): 3.2× (translation)
+/// to 3.6× (affine) the scalar kernel's throughput on the same rays; see
 /// docs/performance.md.
 inline void intersect_batch(const Instance<Sphere>& instance, const RayBatch& rays, HitBatch& out) {
   out.resize(rays.size());
