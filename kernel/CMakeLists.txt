@@ -17,21 +17,23 @@ target_compile_options(rayform_kernel INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-
 # argument's ABI differs. No such function is ever called across translation units.
 target_compile_options(rayform_kernel INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-psabi>)
 
-# The certified mode's exact fallback needs Boost.Multiprecision (header-only); it is a target
-# of its own so a plain kernel user does not need Boost.
+# rayform::<name>: the kernel plus one optional dependency, a target of its own so that a plain
+# kernel user does not need it (exported under that name).
+function(rayform_kernel_with name dependency)
+  add_library(rayform_${name} INTERFACE)
+  add_library(rayform::${name} ALIAS rayform_${name})
+  set_target_properties(rayform_${name} PROPERTIES EXPORT_NAME ${name})
+  target_link_libraries(rayform_${name} INTERFACE rayform_kernel ${dependency})
+endfunction()
+
+# The certified mode's exact fallback needs Boost.Multiprecision (header-only).
 find_package(Boost 1.74 QUIET)
 if(Boost_FOUND)
-  add_library(rayform_certified INTERFACE)
-  add_library(rayform::certified ALIAS rayform_certified)
-  set_target_properties(rayform_certified PROPERTIES EXPORT_NAME certified)
-  target_link_libraries(rayform_certified INTERFACE rayform_kernel Boost::headers)
+  rayform_kernel_with(certified Boost::headers)
 endif()
 
-# Parallel batches need oneTBB; a target of their own, like certified.
+# Parallel batches need oneTBB.
 find_package(TBB QUIET)
 if(TBB_FOUND)
-  add_library(rayform_parallel INTERFACE)
-  add_library(rayform::parallel ALIAS rayform_parallel)
-  set_target_properties(rayform_parallel PROPERTIES EXPORT_NAME parallel)
-  target_link_libraries(rayform_parallel INTERFACE rayform_kernel TBB::tbb)
+  rayform_kernel_with(parallel TBB::tbb)
 endif()

@@ -68,6 +68,14 @@ double one_ulp(const reference::Answer& exact) {
   return std::nextafter(std::abs(exact.hit->rounded.t), INFINITY) - std::abs(exact.hit->rounded.t);
 }
 
+/// Every mode right on a case the reference hits: fast and certified (fast's t when its filter
+/// decides) within the fast kernel's bound, accurate within an ulp.
+void require_every_mode_right(const Answers& a, const cases::Case& c) {
+  require_right(a.fast, c, a.exact, fast_allowed(c, a.exact));
+  require_right(a.accurate, c, a.exact, one_ulp(a.exact));
+  require_right(a.certified.hit, c, a.exact, fast_allowed(c, a.exact));
+}
+
 }  // namespace
 
 TEST_CASE("Extreme, objects of size 1e±300 seen from as far: every mode answers right", "[extreme][reference]") {
@@ -83,9 +91,7 @@ TEST_CASE("Extreme, objects of size 1e±300 seen from as far: every mode answers
       const Answers a = answer(shape, m, ray);
       REQUIRE(a.exact.hit.has_value());
       const cases::Case c{nullptr, shape, m, ray};
-      require_right(a.fast, c, a.exact, fast_allowed(c, a.exact));
-      require_right(a.accurate, c, a.exact, one_ulp(a.exact));
-      require_right(a.certified.hit, c, a.exact, fast_allowed(c, a.exact));  // fast's t when decided
+      require_every_mode_right(a, c);
       CHECK(a.certified.t_lo <= a.exact.hit->t_floor);
       CHECK(a.certified.t_hi >= a.exact.hit->t_ceil);
     }
@@ -147,8 +153,6 @@ TEST_CASE("Extreme, subnormal components beside normal ones are answered right",
     const Answers a = answer(shape, m, ray);
     REQUIRE(a.exact.hit.has_value());
     const cases::Case c{nullptr, shape, m, ray};
-    require_right(a.fast, c, a.exact, fast_allowed(c, a.exact));
-    require_right(a.accurate, c, a.exact, one_ulp(a.exact));
-    require_right(a.certified.hit, c, a.exact, fast_allowed(c, a.exact));
+    require_every_mode_right(a, c);
   }
 }

@@ -50,6 +50,25 @@ Ray random_ray(std::mt19937_64& random) {
   return ray;
 }
 
+/// Checks the scene's closest hit and occlusion of `ray` against brute force over its objects
+/// (same t, same object, same normal: the same doubles, or NaN in both where a ray lies outside
+/// the fast kernel's range); returns whether brute force found a hit.
+bool equals_brute_force(Scene& scene, const Ray& ray) {
+  const auto expected = scene.intersect_brute_force(ray);
+  const auto got = scene.intersect(ray);
+  CAPTURE(ray.origin.transpose(), ray.direction.transpose());
+  REQUIRE(got.has_value() == expected.has_value());
+  CHECK(scene.occluded(ray) == expected.has_value());
+  if (!expected) return false;
+  CHECK(got->hit.t == expected->hit.t);
+  CHECK(got->object == expected->object);
+  for (int i = 0; i < 3; ++i) {
+    const double a = got->hit.normal[i], b = expected->hit.normal[i];
+    CHECK((a == b || (std::isnan(a) && std::isnan(b))));
+  }
+  return true;
+}
+
 }  // namespace
 
 TEST_CASE("Scene, the BVH's closest hit and occlusion equal brute force over the objects", "[scene]") {
@@ -58,17 +77,8 @@ TEST_CASE("Scene, the BVH's closest hit and occlusion equal brute force over the
   REQUIRE(scene.size() == 3001);
   int hits = 0;
   for (int i = 0; i < 4000; ++i) {
-    const Ray ray = random_ray(random);
-    const auto expected = scene.intersect_brute_force(ray);
-    const auto got = scene.intersect(ray);
-    CAPTURE(i, ray.origin.transpose(), ray.direction.transpose());
-    REQUIRE(got.has_value() == expected.has_value());
-    CHECK(scene.occluded(ray) == expected.has_value());
-    if (!expected) continue;
-    ++hits;
-    CHECK(got->hit.t == expected->hit.t);
-    CHECK(got->object == expected->object);
-    CHECK(got->hit.normal == expected->hit.normal);
+    CAPTURE(i);
+    hits += equals_brute_force(scene, random_ray(random));
   }
   CHECK(hits > 2000);
 }
@@ -244,15 +254,8 @@ TEST_CASE("Scene, rays and objects outside the traversal's range still equal bru
       case 2: ray.direction *= 0x1p501; break;             // direction beyond 2^500
       default: break;
     }
-    const auto expected = scene.intersect_brute_force(ray);
-    const auto got = scene.intersect(ray);
-    CAPTURE(i, ray.origin.transpose(), ray.direction.transpose());
-    REQUIRE(got.has_value() == expected.has_value());
-    CHECK(scene.occluded(ray) == expected.has_value());
-    if (!expected) continue;
-    CHECK(got->hit.t == expected->hit.t);
-    CHECK(got->object == expected->object);
-    ++compared;
+    CAPTURE(i);
+    compared += equals_brute_force(scene, ray);
   }
   CHECK(compared > 500);
 }

@@ -211,6 +211,18 @@ std::vector<double> time_tasks(const std::vector<std::pair<std::size_t, Task>>& 
   return medians;
 }
 
+/// Times `all` (result k's loop is all[k]) and writes each median and the round count into
+/// its result.
+void time_results(std::vector<Result>& results, const std::vector<std::pair<std::size_t, Task>>& all,
+                  const BenchOptions& options, std::mt19937_64& rng) {
+  std::size_t rounds = 0;
+  const std::vector<double> medians = time_tasks(all, options.rays, options.seconds, rounds, rng);
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    results[k].ns_per_ray = medians[k];
+    results[k].rounds = rounds;
+  }
+}
+
 std::vector<Result> bench_primitive(const std::string& primitive, const BenchOptions& options, std::mt19937_64& rng) {
   std::vector<std::vector<Case>> groups;
   std::vector<const Case*> all_cases;
@@ -292,12 +304,7 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
       }
     }
   }
-  std::size_t rounds = 0;
-  const std::vector<double> medians = time_tasks(all, options.rays, options.seconds, rounds, rng);
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    results[k].ns_per_ray = medians[k];
-    results[k].rounds = rounds;
-  }
+  time_results(results, all, options, rng);
   return results;
 }
 
@@ -418,12 +425,7 @@ std::vector<Result> bench_scenes(const BenchOptions& options, std::mt19937_64& r
     }
 #endif
   }
-  std::size_t rounds = 0;
-  const std::vector<double> medians = time_tasks(all, options.rays, options.seconds, rounds, rng);
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    results[k].ns_per_ray = medians[k];
-    results[k].rounds = rounds;
-  }
+  time_results(results, all, options, rng);
   return results;
 }
 

@@ -39,6 +39,31 @@ struct StaticFilter {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< the fast kernel's object point (a hit)
 };
 
+/// The static filters' constants: u; the absolute term each bound gets for roundings in the
+/// subnormal range (at most 2^-1075 each); and the factor 1 + 2^-45 ≥ 1 + 256u each bound is
+/// multiplied by, which covers its own evaluation (fewer than 60 roundings of non-negative
+/// terms) and the few (1 + 2u) factors the derivations drop.
+inline constexpr double k_filter_u = 0x1p-53, k_filter_tiny = 0x1p-1040, k_filter_safety = 1 + 0x1p-45;
+
+/// A bound on |t̃ − x*/y*| for the kernel's t̃ = fl(x̃/ỹ), where |x̃ − x*| ≤ e_x, |ỹ − y*| ≤ e_y
+/// and |ỹ| ≥ 2e_y: |x̃/ỹ − x*/y*| = |x̃·(y* − ỹ) + ỹ·(x̃ − x*)|/(|ỹ|·|y*|) gives
+/// (e_x + |t̃|·e_y)/(|ỹ| − e_y) + 2u·|t̃|, and 1/(|ỹ| − e_y) ≤ 2/|ỹ| ≤ 2·reciprocal_bound(ỹ).
+RAYFORM_INLINE double quotient_error(double t, double e_x, double y, double e_y) {
+  const double magnitude = std::abs(t);
+  return k_filter_safety *
+         ((e_x + magnitude * e_y) * 2 * reciprocal_bound(y) + 2 * k_filter_u * magnitude + k_filter_tiny);
+}
+
+/// Where the exact t, within e of t̃, lies against the ray's open (t_min, t_max). Rounded
+/// differences compare correctly with these tests: rounding is monotone and t_min, t_max are
+/// doubles. NaN or ∞ in e leaves it undecided.
+enum class Placement { inside, outside, undecided };
+RAYFORM_INLINE Placement place(double t, double e, const Ray& r) {
+  if (t - e > r.t_min && t + e < r.t_max) return Placement::inside;
+  if (t + e <= r.t_min || t - e >= r.t_max) return Placement::outside;
+  return Placement::undecided;
+}
+
 /// The fast kernel's unit-sphere computation on the object ray (õ, ṽ) it computed, with a
 /// bound on how far each quantity is from its value on the exact object ray (o*, v*), where
 /// |õ_i − o*_i| ≤ ro and |ṽ_i − v*_i| ≤ rv for every i. Derived in docs/accuracy.md ("the
@@ -63,7 +88,7 @@ struct StaticFilter {
 /// and the ball filter runs. NaN and ∞ anywhere leave it undecided.
 RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double rv) {
   using Outcome = StaticFilter::Outcome;
-  constexpr double u = 0x1p-53, tiny = 0x1p-1040, safety = 1 + 0x1p-45;
+  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   const Eigen::Vector3d& o = r.origin;
   const Eigen::Vector3d& v = r.direction;
   StaticFilter out;
@@ -99,32 +124,20 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
   const double e_s = safety * (e_d * (1 + u) * reciprocal_bound(s) + 2 * u * s + tiny);
   const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
   if (!(std::abs(q) >= 2 * e_q) || !(a >= 2 * e_a)) return out;
-  // x̃/ỹ with its bound; the fast kernel's divisions, only where it does them.
-  const auto ratio_error = [&](double x_over_y, double e_x, double y, double e_y) RAYFORM_INLINE_LAMBDA {
-    const double t = std::abs(x_over_y);
-    return safety * ((e_x + t * e_y) * 2 * reciprocal_bound(y) + 2 * u * t + tiny);
-  };
-  const auto decide = [&](double t, double e) RAYFORM_INLINE_LAMBDA {
-    // 1: t_exact inside (t_min, t_max); 0: outside; −1: undecided.
-    if (t - e > r.t_min && t + e < r.t_max) return 1;
-    if (t + e <= r.t_min || t - e >= r.t_max) return 0;
-    return -1;
-  };
   // q > 0: near = c/q, far = q/a; q < 0: near = q/a, far = c/q (the exact roots keep this
-  // order: the sign chosen for q, not b's, says which formula is the smaller root).
+  // order: the sign chosen for q, not b's, says which formula is the smaller root). The far
+  // root's division only where the kernel does it.
   const bool positive = q > 0;
-  const double near = positive ? c / q : q / a;
-  const double e_near = positive ? ratio_error(near, e_c, q, e_q) : ratio_error(near, e_q, a, e_a);
-  double t = near, e = e_near;
-  int inside = decide(near, e_near);
-  if (inside == 0) {
-    const double far = positive ? q / a : c / q;
-    t = far;
-    e = positive ? ratio_error(far, e_q, a, e_a) : ratio_error(far, e_c, q, e_q);
-    inside = decide(far, e);
+  double t = positive ? c / q : q / a;
+  double e = positive ? quotient_error(t, e_c, q, e_q) : quotient_error(t, e_q, a, e_a);
+  Placement placement = place(t, e, r);
+  if (placement == Placement::outside) {
+    t = positive ? q / a : c / q;
+    e = positive ? quotient_error(t, e_q, a, e_a) : quotient_error(t, e_c, q, e_q);
+    placement = place(t, e, r);
   }
-  if (inside < 0) return out;
-  if (inside == 0) {
+  if (placement == Placement::undecided) return out;
+  if (placement == Placement::outside) {
     out.outcome = Outcome::miss;  // both exact roots outside (t_min, t_max)
     return out;
   }
@@ -148,7 +161,7 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
 template <bool Disk>
 RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double rv) {
   using Outcome = StaticFilter::Outcome;
-  constexpr double u = 0x1p-53, tiny = 0x1p-1040, safety = 1 + 0x1p-45;
+  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   StaticFilter out;
   const double vz = r.direction.z();
   if (vz == 0 && rv == 0) {
@@ -156,13 +169,14 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
     return out;
   }
   if (!(std::abs(vz) >= 2 * rv) || vz == 0) return out;
-  const double t = plane_crossing(r, 0.0);
-  const double at_ = std::abs(t);
-  const double e = safety * ((ro + at_ * rv) * 2 * reciprocal_bound(vz) + 2 * u * at_ + tiny);
-  if (!(t - e > r.t_min && t + e < r.t_max)) {
-    if (t + e <= r.t_min || t - e >= r.t_max) out.outcome = Outcome::miss;
-    return out;  // else undecided
+  const double t = plane_crossing(r, 0.0);  // −õ_z/ṽ_z: a quotient of numbers off by r_o and r_v
+  const double e = quotient_error(t, ro, vz, rv);
+  const Placement placement = place(t, e, r);
+  if (placement != Placement::inside) {
+    if (placement == Placement::outside) out.outcome = Outcome::miss;
+    return out;
   }
+  const double at_ = std::abs(t);
   const Eigen::Vector3d p = point_on_plane(r, t, 0.0);
   if constexpr (Disk) {
     const double ex = safety * (ro + at_ * rv + e * (std::abs(r.direction.x()) + rv) + u * (std::abs(p.x()) + at_ * std::abs(r.direction.x())) + tiny);
