@@ -51,3 +51,33 @@ TEST_CASE("Batch, each transform kind's path is taken and hits", "[batch]") {
     }
   }
 }
+
+TEST_CASE("Batch, b = +0 lanes (where only the sign of zero picks the root's formula) equal the scalar kernel", "[batch]") {
+  // o·v = −0 exactly, so b = −(o·v) = +0: the scalar kernel's copysign gives q = +√Δ, the
+  // select without the sign bit would give −√Δ and the other formula for each root, which
+  // rounds differently. The batch hands these lanes to the scalar kernel.
+  const Instance<Sphere> instance{Sphere{}, Transform()};
+  RayBatch rays;
+  for (int i = 0; i < 64; ++i) {
+    const double x = 0.01 + 0.0137 * i;  // inside the sphere: the far root is the hit
+    rays.push_back(Ray{{x, -0.0, -0.0}, {-0.0, 1, 1 + 0.01 * i}});
+  }
+  HitBatch hits;
+  intersect_batch(instance, rays, hits);
+  int differ = 0;  // lanes where the other formula would round differently: the test's teeth
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const Ray& r = rays[i];
+    REQUIRE(-(r.origin.dot(r.direction)) == 0.0);
+    REQUIRE(!std::signbit(-(r.origin.x() * r.direction.x() + r.origin.y() * r.direction.y() + r.origin.z() * r.direction.z())));
+    const auto scalar = intersect(instance, r);
+    CAPTURE(i);
+    REQUIRE(scalar.has_value());
+    REQUIRE(hits[i].has_value());
+    REQUIRE(hits[i]->t == scalar->t);
+    REQUIRE(hits[i]->normal == scalar->normal);
+    const double a = r.direction.squaredNorm(), c = r.origin.squaredNorm() - 1;
+    const double root = std::sqrt(unit_sphere_discriminant(r.origin, r.direction));
+    differ += c / -root != root / a;
+  }
+  CHECK(differ > 0);
+}

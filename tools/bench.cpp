@@ -67,8 +67,9 @@ std::vector<Case> bench_cases(const std::string& primitive, TransformKind kind, 
   return cases;
 }
 
-/// A timed loop over every ray of a group; returns a value that depends on every answer, so
-/// nothing the query computes can be optimised away.
+/// A timed loop over every ray of a group; it returns a value that depends on every answer, or
+/// stores every answer in memory that outlives it, so nothing the query computes can be
+/// optimised away.
 struct Task {
   std::string variant, query;
   std::function<double()> run;
@@ -277,19 +278,30 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
       // from the eight SoA arrays made it up to 3x slower in some runs (layout-dependent).
       auto scalar_rays = std::make_shared<std::vector<Ray>>();
       for (const Case& c : one) scalar_rays->push_back(c.ray);
+      // Both variants do the whole job of a batch query: every answer (hit flag, t, point,
+      // normal) stored in a HitBatch, which outlives the task, so no store can be dropped. (A
+      // scalar loop that only summed t + n_x would let the compiler skip the world point.)
+      auto scalar_hits = std::make_shared<HitBatch>();
+      scalar_hits->resize(scalar_rays->size());
       const Task scalar{"fast-one", "intersect", [=] {
-                          double sink = 0;
-                          for (const Ray& r : *scalar_rays) {
-                            const auto h = intersect(*instance, r);
-                            sink += h ? h->t + h->normal.x() : 0.0;
+                          HitBatch& out = *scalar_hits;
+                          for (std::size_t i = 0; i < scalar_rays->size(); ++i) {
+                            const auto h = intersect(*instance, (*scalar_rays)[i]);
+                            out.hit[i] = h.has_value();
+                            if (!h) continue;
+                            out.t[i] = h->t;
+                            out.px[i] = h->point.x();
+                            out.py[i] = h->point.y();
+                            out.pz[i] = h->point.z();
+                            out.nx[i] = h->normal.x();
+                            out.ny[i] = h->normal.y();
+                            out.nz[i] = h->normal.z();
                           }
-                          return sink;
+                          return out.t.back();
                         }};
       const Task simd{"fast-batch", "intersect", [=] {
                         intersect_batch(*instance, *batch, *hits);
-                        double sink = 0;
-                        for (std::size_t i = 0; i < batch->size(); ++i) sink += hits->hit[i] ? hits->t[i] + hits->nx[i] : 0.0;
-                        return sink;
+                        return hits->t.back();
                       }};
       HitBatch answers;
       intersect_batch(*instance, *batch, answers);

@@ -153,11 +153,20 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
     }
   }
   const std::size_t n = rays.size(), blocks = n / k_lanes * k_lanes;
+  // Local pointers: a store through one of `out`'s vectors could otherwise alias the vectors'
+  // own data pointers, which the compiler would then reload after every store.
+  const double *ox_ = rays.ox.data(), *oy_ = rays.oy.data(), *oz_ = rays.oz.data();
+  const double *dx_ = rays.dx.data(), *dy_ = rays.dy.data(), *dz_ = rays.dz.data();
+  const double *t_min_ = rays.t_min.data(), *t_max_ = rays.t_max.data();
+  double *t_ = out.t.data(), *px_ = out.px.data(), *py_ = out.py.data(), *pz_ = out.pz.data();
+  double *nx_ = out.nx.data(), *ny_ = out.ny.data(), *nz_ = out.nz.data();
+  unsigned char* hit_ = out.hit.data();
   const Lanes zero = broadcast(0);
+  bool any_redo = false;
   for (std::size_t i = 0; i < blocks; i += k_lanes) {
-    const Lanes ox = load_lanes(&rays.ox[i]), oy = load_lanes(&rays.oy[i]), oz = load_lanes(&rays.oz[i]);
-    const Lanes dx = load_lanes(&rays.dx[i]), dy = load_lanes(&rays.dy[i]), dz = load_lanes(&rays.dz[i]);
-    const Lanes t_min = load_lanes(&rays.t_min[i]), t_max = load_lanes(&rays.t_max[i]);
+    const Lanes ox = load_lanes(ox_ + i), oy = load_lanes(oy_ + i), oz = load_lanes(oz_ + i);
+    const Lanes dx = load_lanes(dx_ + i), dy = load_lanes(dy_ + i), dz = load_lanes(dz_ + i);
+    const Lanes t_min = load_lanes(t_min_ + i), t_max = load_lanes(t_max_ + i);
     Lanes o0 = ox, o1 = oy, o2 = oz, v0 = dx, v1 = dy, v2 = dz;
     if constexpr (Move == 1) {
       o0 = ox + g(0, 3);
@@ -205,20 +214,22 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
     }
     const Lanes squared = (w0 * w0 + w1 * w1) + w2 * w2;
     const Lanes length = sqrt_lanes(squared);
-    // Lanes for the scalar kernel: b = ±0 or q = 0 (the double root at t = 0 and the sign of
-    // zero), and normals outside unit_vector's fast range.
-    const LaneMask redo = (b == 0) | (q == 0) | ~((squared > 0x1p-1000) & (squared < 0x1p1000));
-    store_lanes(&out.t[i], t);
-    store_lanes(&out.px[i], fma_lanes(t, dx, ox));
-    store_lanes(&out.py[i], fma_lanes(t, dy, oy));
-    store_lanes(&out.pz[i], fma_lanes(t, dz, oz));
-    store_lanes(&out.nx[i], w0 / length);
-    store_lanes(&out.ny[i], w1 / length);
-    store_lanes(&out.nz[i], w2 / length);
+    // Lanes for the scalar kernel: b = ±0 (the sign of zero decides there; q = 0, the double
+    // root at t = 0, needs b = 0, since |q| ≥ |b|), and normals outside unit_vector's fast range.
+    const LaneMask redo = (b == 0) | ~((squared > 0x1p-1000) & (squared < 0x1p1000));
+    any_redo |= any(redo);
+    store_lanes(t_ + i, t);
+    store_lanes(px_ + i, fma_lanes(t, dx, ox));
+    store_lanes(py_ + i, fma_lanes(t, dy, oy));
+    store_lanes(pz_ + i, fma_lanes(t, dz, oz));
+    store_lanes(nx_ + i, w0 / length);
+    store_lanes(ny_ + i, w1 / length);
+    store_lanes(nz_ + i, w2 / length);
     // 2: redo, 1: hit, 0: miss (found and redo are all ones or zeros per lane).
-    store_bytes(&out.hit[i], (redo & 2) | (~redo & found & 1));
+    store_bytes(hit_ + i, (redo & 2) | (~redo & found & 1));
   }
-  for (std::size_t j = 0; j < n; ++j) {
+  // The scalar kernel for the lanes marked, if any, and for the rays after the last full block.
+  for (std::size_t j = any_redo ? 0 : blocks; j < n; ++j) {
     if (j < blocks && out.hit[j] != 2) continue;
     const std::optional<Hit> h = intersect(instance, rays[j]);
     out.hit[j] = h.has_value();
@@ -245,9 +256,9 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
 /// unit_sphere_nearest_root, at, normal_to_world) with its branches as vector selects, the same
 /// operations in the same order, so each answer is bit-identical to intersect(instance,
 /// rays[i]) (the object point is not reported); tests/test_batch.cpp checks it. Without AVX
-/// the same code runs lane by lane. Measured in `rayform bench` (AVX-512): 3.2× (translation)
-/// to 3.6× (affine) the scalar kernel's throughput on the same rays; see
-/// docs/performance.md.
+/// the same code runs lane by lane. Measured in `rayform bench` (AVX-512), against the scalar
+/// kernel in a loop that stores the same answers into a HitBatch: 4.5× (identity) to 5.1× (affine) the scalar
+/// kernel's throughput on the same rays; see docs/performance.md.
 inline void intersect_batch(const Instance<Sphere>& instance, const RayBatch& rays, HitBatch& out) {
   out.resize(rays.size());
   switch (instance.world_from_object.kind()) {

@@ -19,7 +19,7 @@ struct ObjectHit {
 
 /// The point origin + t·direction, each component with one rounding where the CPU has FMA.
 template <class T>
-Vector3<T> at(const BasicRay<T>& ray, T t) {
+RAYFORM_INLINE Vector3<T> at(const BasicRay<T>& ray, T t) {
   return {fast_mul_add(t, ray.direction.x(), ray.origin.x()),
           fast_mul_add(t, ray.direction.y(), ray.origin.y()),
           fast_mul_add(t, ray.direction.z(), ray.origin.z())};
