@@ -194,6 +194,34 @@ template <class Shape>
 }
 }  // namespace detail
 
+namespace detail {
+/// The sphere, the plane and the disk have a static filter (static_filter.hpp).
+template <class Shape>
+inline constexpr bool k_has_static_filter =
+    std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>;
+
+/// The balls and, when they cannot decide, the rationals. Out of line: for the shapes with a
+/// static filter it runs only on the rays the filter leaves.
+template <class Shape>
+[[gnu::noinline]] CertifiedAnswer certified_by_balls(const CertifiedInstance<Shape>& prepared, const Ray& ray) {
+  const Transform& m = prepared.instance.world_from_object;
+  try {
+    if (!prepared.bound.valid) throw Undecided();
+    const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
+    const auto h = ball_intersect(prepared.instance.shape, enclose(object_ray, radii(ray, prepared.bound)));
+    CertifiedAnswer answer;
+    if (!h) return answer;
+    const double t = h->t.m;
+    answer.t_lo = h->t.lo();
+    answer.t_hi = h->t.hi();
+    answer.hit = Hit{t, at(ray, t), normal_to_world(m, mids(h->normal)), mids(h->point)};
+    return answer;
+  } catch (const Undecided&) {
+    return certified_by_exact(prepared.instance, ray);
+  }
+}
+}  // namespace detail
+
 /// Certified mode, world space. The fast kernel's own computation is run on balls: the
 /// midpoints are the fast kernel's doubles, bit for bit, and the radii enclose the exact
 /// object-space ray (the error of the kernel's double M⁻¹ included) and every rounding after
@@ -204,22 +232,21 @@ template <class Shape>
 /// rational arithmetic (certified_exact.hpp), which decides, brackets t between adjacent
 /// doubles and reports the correctly rounded t.
 template <class Shape>
-CertifiedAnswer intersect_certified(const CertifiedInstance<Shape>& prepared, const Ray& ray) {
-  const Transform& m = prepared.instance.world_from_object;
-  try {
-    if (!prepared.bound.valid) throw Undecided();
-    const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
-    const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound);
-    CertifiedAnswer answer;
-    if constexpr (std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {
-      // First the static filter: the fast kernel's doubles and a bound; balls only when it
-      // cannot decide.
+RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape>& prepared, const Ray& ray) {
+  if constexpr (detail::k_has_static_filter<Shape>) {
+    // First the static filter: the fast kernel's doubles and a bound; balls only when it
+    // cannot decide. Inline, like the fast kernel's query, since most rays end here.
+    const Transform& m = prepared.instance.world_from_object;
+    if (prepared.bound.valid) {
+      const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
+      const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound);
       detail::StaticFilter f;
       if constexpr (std::is_same_v<Shape, Sphere>) {
         f = detail::sphere_static_filter(object_ray, radii.origin, radii.direction);
       } else {
         f = detail::planar_static_filter<std::is_same_v<Shape, Disk>>(object_ray, radii.origin, radii.direction);
       }
+      CertifiedAnswer answer;
       if (f.outcome == detail::StaticFilter::Outcome::miss) return answer;
       if (f.outcome == detail::StaticFilter::Outcome::hit) {
         answer.t_lo = detail::down(f.t - f.error);
@@ -230,16 +257,8 @@ CertifiedAnswer intersect_certified(const CertifiedInstance<Shape>& prepared, co
         return answer;
       }
     }
-    const auto h = detail::ball_intersect(prepared.instance.shape, detail::enclose(object_ray, radii));
-    if (!h) return answer;
-    const double t = h->t.m;
-    answer.t_lo = h->t.lo();
-    answer.t_hi = h->t.hi();
-    answer.hit = Hit{t, at(ray, t), normal_to_world(m, detail::mids(h->normal)), detail::mids(h->point)};
-    return answer;
-  } catch (const Undecided&) {
-    return detail::certified_by_exact(prepared.instance, ray);
   }
+  return detail::certified_by_balls(prepared, ray);
 }
 
 /// Certified mode for a one-off query: prepares the instance (about as costly as the query
