@@ -45,16 +45,31 @@ namespace detail {
 /// relative error ρ (about κ·u) leaves y with a relative error of about ρ² + κ·u² (Higham,
 /// "Accuracy and Stability of Numerical Algorithms", §12.1): the error of the double M⁻¹
 /// does not reach t.
-inline Vector3Pair solve_refined(const Eigen::Matrix3d& a, const Eigen::Matrix3d& x, const Vector3Pair& d) {
-  const Eigen::Vector3d y0 = x * d.hi;
+///
+/// `a` and `x` are any matrices whose top left 3x3 blocks are A and X (the transform's 4x4
+/// matrices, or their transposes for the normal), read in place: copying the blocks into
+/// Matrix3d and Eigen's vector expressions went through out-of-line loops that cost more than
+/// the arithmetic. Products are summed left to right, ((m_i0·w0 + m_i1·w1) + m_i2·w2).
+template <class A, class X>
+RAYFORM_INLINE Vector3Pair solve_refined(const A& a, const X& x, const Vector3Pair& d) {
+  const auto times = [&x](const Eigen::Vector3d& w) RAYFORM_INLINE_LAMBDA {
+    Eigen::Vector3d r;
+    for (int i = 0; i < 3; ++i) r[i] = (x(i, 0) * w[0] + x(i, 1) * w[1]) + x(i, 2) * w[2];
+    return r;
+  };
+  const Eigen::Vector3d y0 = times(d.hi);
   Eigen::Vector3d sum = d.hi, error = d.lo;
   for (int j = 0; j < 3; ++j) {
-    const Vector3Pair product = two_product(-y0[j], a.col(j));
-    const Vector3Pair partial = two_sum(sum, product.hi);
-    sum = partial.hi;
-    error += partial.lo + product.lo;
+    for (int i = 0; i < 3; ++i) {
+      const DoubleDouble product = two_product(-y0[j], a(i, j));
+      const DoubleDouble partial = two_sum(sum[i], product.hi);
+      sum[i] = partial.hi;
+      error[i] += partial.lo + product.lo;
+    }
   }
-  return two_sum(y0, x * (sum + error));
+  Eigen::Vector3d residual;
+  for (int i = 0; i < 3; ++i) residual[i] = sum[i] + error[i];
+  return two_sum(y0, times(residual));
 }
 
 /// f(p) for p = p.hi + p.lo, by Dot2: each product as TwoProd, the hi parts summed by TwoSum,
@@ -182,9 +197,8 @@ inline ObjectRayPair object_ray_pair(const Transform& m, const Ray& ray) {
   if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
     return {offset, {ray.direction, Eigen::Vector3d::Zero()}};
   }
-  const Eigen::Matrix3d a = f.topLeftCorner<3, 3>();
-  const Eigen::Matrix3d x = m.object_from_world().topLeftCorner<3, 3>();
-  return {detail::solve_refined(a, x, offset), detail::solve_refined(a, x, {ray.direction, Eigen::Vector3d::Zero()})};
+  const Eigen::Matrix4d& x = m.object_from_world();
+  return {detail::solve_refined(f, x, offset), detail::solve_refined(f, x, {ray.direction, Eigen::Vector3d::Zero()})};
 }
 
 /// Object-space distance beyond which the accurate mode recentres the ray before deciding.
@@ -242,9 +256,8 @@ std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray
   Eigen::Vector3d normal;
   if (m.kind() == TransformKind::affine) {
     // n ∝ A⁻ᵀ·g, solved with the kernel's Xᵀ and refined against Aᵀ.
-    const Eigen::Matrix3d a = m.world_from_object().topLeftCorner<3, 3>();
-    const Eigen::Matrix3d x = m.object_from_world().topLeftCorner<3, 3>();
-    const Vector3Pair n = detail::solve_refined(a.transpose(), x.transpose(), {g, Eigen::Vector3d::Zero()});
+    const Vector3Pair n = detail::solve_refined(m.world_from_object().transpose(), m.object_from_world().transpose(),
+                                                {g, Eigen::Vector3d::Zero()});
     normal = unit_vector(n.hi + n.lo);
   } else {
     normal = normal_to_world(m, g);

@@ -36,17 +36,29 @@ struct Vector3Pair {
   Eigen::Vector3d lo = Eigen::Vector3d::Zero();
 };
 
+// The vector forms are written component by component: as Eigen expressions GCC kept their
+// evaluation loops out of line, and the accurate mode spent most of its time in those calls.
+
 /// a + b = hi + lo exactly, componentwise (TwoSum).
 RAYFORM_INLINE Vector3Pair two_sum(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const Eigen::Vector3d s = a + b;
-  const Eigen::Vector3d bb = s - a;
-  return {s, (a - (s - bb)) + (b - bb)};
+  Vector3Pair r;
+  for (int i = 0; i < 3; ++i) {
+    const DoubleDouble d = two_sum(a[i], b[i]);
+    r.hi[i] = d.hi;
+    r.lo[i] = d.lo;
+  }
+  return r;
 }
 
 /// k·v = hi + lo exactly, componentwise (TwoProd).
 RAYFORM_INLINE Vector3Pair two_product(double k, const Eigen::Vector3d& v) {
-  const Eigen::Vector3d p = k * v;
-  return {p, {std::fma(k, v.x(), -p.x()), std::fma(k, v.y(), -p.y()), std::fma(k, v.z(), -p.z())}};
+  Vector3Pair r;
+  for (int i = 0; i < 3; ++i) {
+    const DoubleDouble d = two_product(k, v[i]);
+    r.hi[i] = d.hi;
+    r.lo[i] = d.lo;
+  }
+  return r;
 }
 
 /// x + k·y for pairs x, y and a double k: hi = fl(x.hi + fl(k·y.hi)), lo = everything the two
@@ -55,9 +67,14 @@ RAYFORM_INLINE Vector3Pair two_product(double k, const Eigen::Vector3d& v) {
 /// object's size. hi alone may be off by |lo|, up to u·(|x| + |k·y|): `renormalised` makes it
 /// the double nearest the pair where hi is used on its own.
 RAYFORM_INLINE Vector3Pair add_scaled(const Vector3Pair& x, double k, const Vector3Pair& y) {
-  const Vector3Pair p = two_product(k, y.hi);
-  const Vector3Pair s = two_sum(x.hi, p.hi);
-  return {s.hi, s.lo + (p.lo + (x.lo + k * y.lo))};
+  Vector3Pair r;
+  for (int i = 0; i < 3; ++i) {
+    const DoubleDouble p = two_product(k, y.hi[i]);
+    const DoubleDouble s = two_sum(x.hi[i], p.hi);
+    r.hi[i] = s.hi;
+    r.lo[i] = s.lo + (p.lo + (x.lo[i] + k * y.lo[i]));
+  }
+  return r;
 }
 
 /// The same pair with hi the double nearest hi + lo (TwoSum of the two).
