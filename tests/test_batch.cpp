@@ -81,3 +81,77 @@ TEST_CASE("Batch, b = +0 lanes (where only the sign of zero picks the root's for
   }
   CHECK(differ > 0);
 }
+
+namespace {
+/// Brute force over the set with the scalar kernel: the nearest t, the lowest index among equal t.
+std::optional<SetHit> nearest_by_scalar(const SphereSet& set, const Ray& ray) {
+  std::optional<SetHit> nearest;
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    const std::optional<Hit> h = intersect(set[i], ray);
+    if (h && (!nearest || h->t < nearest->hit.t)) nearest = SetHit{*h, i};
+  }
+  return nearest;
+}
+
+void require_same(const std::optional<SetHit>& batch, const std::optional<SetHit>& scalar) {
+  REQUIRE(batch.has_value() == scalar.has_value());
+  if (!scalar) return;
+  REQUIRE(batch->index == scalar->index);
+  REQUIRE(batch->hit.t == scalar->hit.t);
+  REQUIRE(batch->hit.point == scalar->hit.point);
+  REQUIRE(batch->hit.normal == scalar->hit.normal);
+}
+}  // namespace
+
+TEST_CASE("Sphere set, one ray against many spheres equals brute force with the scalar kernel", "[batch]") {
+  int hits = 0, tested = 0;
+  for (const char* family : {"benign", "far", "scale", "flat", "grazing", "surface", "axis", "extreme"}) {
+    const auto suite = cases::suite_cases(family, "sphere", 600, 20261212);
+    // 203 spheres (25 blocks of 8 and 3 for the scalar tail), every transform kind the family
+    // has; each case's ray against all of them, so the nearest is often not the ray's own.
+    std::vector<Instance<Sphere>> spheres;
+    for (std::size_t k = 0; k < 203; ++k) spheres.push_back({Sphere{}, suite[k].transform});
+    const SphereSet set(spheres);
+    for (const auto& c : suite) {
+      CAPTURE(family, c.id);
+      const auto scalar = nearest_by_scalar(set, c.ray);
+      require_same(intersect_nearest(set, c.ray), scalar);
+      hits += scalar.has_value();
+      ++tested;
+    }
+  }
+  CHECK(hits > tested / 4);  // the comparison covers hits, not only misses
+}
+
+TEST_CASE("Sphere set, equal t goes to the lowest index, b = +0 spheres and an empty set", "[batch]") {
+  // Nineteen copies of the same unit sphere and a farther one: every copy has the same t, so
+  // the answer must be index 0 (a block of 8 ties among its lanes, the next block ties with
+  // it, and the scalar tail with both).
+  std::vector<Instance<Sphere>> spheres(19, Instance<Sphere>{Sphere{}, Transform()});
+  spheres.push_back({Sphere{}, Transform::translate({0, 0, -5})});
+  const Ray ray{{0.25, 0.5, 10}, {0, 0, -1}};
+  const auto found = intersect_nearest(SphereSet(spheres), ray);
+  REQUIRE(found.has_value());
+  CHECK(found->index == 0);
+  // The same with the farther sphere moved nearer, into the second block: it must win.
+  spheres[9] = {Sphere{}, Transform::translate({0, 0, 1})};
+  const auto nearer = intersect_nearest(SphereSet(spheres), ray);
+  REQUIRE(nearer.has_value());
+  CHECK(nearer->index == 9);
+  require_same(nearer, nearest_by_scalar(SphereSet(spheres), ray));
+
+  // Rays with o·v = −0 (b = +0 for the scalar kernel, whose identity path keeps the −0s; the
+  // set's general path makes them +0, so its b is −0): the set hands b = ±0 spheres to the
+  // scalar kernel. Sphere 0 sits in the vector block, its copy 8 in the scalar tail, seven
+  // far spheres fill the block: brute force ties them and answers 0; a set that trusted its
+  // own t for sphere 0 would pick 8 wherever that t rounds above the scalar one.
+  std::vector<Instance<Sphere>> pair(9, Instance<Sphere>{Sphere{}, Transform::translate({100, 0, 0})});
+  pair[0] = pair[8] = {Sphere{}, Transform()};
+  const SphereSet centred(pair);
+  for (int i = 0; i < 64; ++i) {
+    const Ray r{{0.01 + 0.0137 * i, -0.0, -0.0}, {-0.0, 1, 1 + 0.01 * i}};
+    CAPTURE(i);
+    require_same(intersect_nearest(centred, r), nearest_by_scalar(centred, r));
+  }
+  CHECK(!intersect_nearest(SphereSet(), ray).has_value());
+}

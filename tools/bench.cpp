@@ -303,6 +303,68 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
                         intersect_batch(*instance, *batch, *hits);
                         return hits->t.back();
                       }};
+      // One ray against many objects: the group's first 64 instances as a SphereSet, and
+      // options.rays / 64 of its rays (each aimed at one of those 64) against all of them, so
+      // a row's ns per ray is per ray-sphere test. The scalar loop (set-one) is the kernel's t
+      // for each sphere (detail::nearest_t, as a Scene leaf does) and the nearest sphere's
+      // full hit; set-batch is intersect_nearest. Errors against brute force over the set.
+      const std::size_t set_size = std::min<std::size_t>(64, groups[g].size());
+      std::vector<Instance<Sphere>> members;
+      for (std::size_t i = 0; i < set_size; ++i) members.push_back({Sphere{}, groups[g][i].transform});
+      const auto set = std::make_shared<SphereSet>(members);
+      auto set_rays = std::make_shared<std::vector<Ray>>();
+      for (std::size_t i = 0; i < std::max<std::size_t>(1, options.rays / set_size); ++i) {
+        set_rays->push_back(groups[g][i % set_size].ray);
+      }
+      const auto scalar_nearest = [set](const Ray& ray) {
+        std::optional<double> best_t;
+        std::size_t best = 0;
+        for (std::size_t i = 0; i < set->size(); ++i) {
+          const Transform& m = (*set)[i].world_from_object;
+          const std::optional<double> t = detail::nearest_t(Sphere{}, m.kind(), m.object_from_world(), ray);
+          if (t && (!best_t || *t < *best_t)) {
+            best_t = t;
+            best = i;
+          }
+        }
+        return best_t ? intersect((*set)[best], ray) : std::nullopt;
+      };
+      const Task set_scalar{"set-one", "intersect", [=] {
+                              double sink = 0;
+                              for (const Ray& r : *set_rays) {
+                                const auto h = scalar_nearest(r);
+                                sink += h ? h->t + h->normal.x() : 0.0;
+                              }
+                              return sink;
+                            }};
+      const Task set_simd{"set-batch", "intersect", [=] {
+                            double sink = 0;
+                            for (const Ray& r : *set_rays) {
+                              const auto h = intersect_nearest(*set, r);
+                              sink += h ? h->hit.t + h->hit.normal.x() : 0.0;
+                            }
+                            return sink;
+                          }};
+      for (const Task& t : {set_scalar, set_simd}) {
+        Result r{primitive, t.variant, t.query, to_string(k_kinds[g]), 0, {}, 0, {}};
+        for (const Ray& ray : *set_rays) {
+          std::optional<Hit> truth;
+          for (std::size_t i = 0; i < set->size(); ++i) {
+            const std::optional<Hit> h = intersect((*set)[i], ray);
+            if (h && (!truth || h->t < truth->t)) truth = h;
+          }
+          const std::optional<Hit> answer = t.variant == "set-one" ? scalar_nearest(ray) : [&]() -> std::optional<Hit> {
+            const auto h = intersect_nearest(*set, ray);
+            return h ? std::optional<Hit>(h->hit) : std::nullopt;
+          }();
+          Comparison c;
+          c.hit_miss_wrong = answer.has_value() != truth.has_value();
+          if (answer && truth) c.t_ulp = ulp_distance(answer->t, truth->t);
+          r.error.add(c);
+        }
+        results.push_back(std::move(r));
+        all.emplace_back(g, t);
+      }
       HitBatch answers;
       intersect_batch(*instance, *batch, answers);
       for (const Task& t : {scalar, simd}) {

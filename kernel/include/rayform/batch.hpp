@@ -8,7 +8,9 @@
 #endif
 #include <cstddef>
 #include <cstring>
+#include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "rayform/instance.hpp"
@@ -133,13 +135,50 @@ RAYFORM_INLINE Lanes linear_lanes(const double (&row)[3], Lanes x, Lanes y, Lane
   return fma_lanes(broadcast(row[2]), z, fma_lanes(broadcast(row[1]), y, row[0] * x));
 }
 
+/// What unit_sphere_nearest_root finds, lane by lane: the root t where `found`, and b = −o·v,
+/// whose ±0 lanes the caller hands to the scalar kernel (the sign of zero picks its formula).
+struct SphereRoots {
+  Lanes t, b;
+  LaneMask found;
+};
+
+/// unit_sphere_nearest_root on lanes of object rays, its branches as selects (dot3's
+/// left-to-right sums): the same operations in the same order, so each found lane's t is the
+/// scalar kernel's bit for bit, except where b = ±0. The root and the near division are
+/// skipped when every lane misses, and the far root's division is done only when some lane
+/// needs it, as the scalar kernel does each only for rays that need it.
+RAYFORM_INLINE SphereRoots sphere_roots(Lanes o0, Lanes o1, Lanes o2, Lanes v0, Lanes v1, Lanes v2, Lanes t_min,
+                                        Lanes t_max) {
+  const Lanes cx = o1 * v2 - o2 * v1, cy = o2 * v0 - o0 * v2, cz = o0 * v1 - o1 * v0;
+  const Lanes a = (v0 * v0 + v1 * v1) + v2 * v2;
+  const Lanes discriminant = a - ((cx * cx + cy * cy) + cz * cz);
+  const Lanes b = -((o0 * v0 + o1 * v1) + o2 * v2);
+  const Lanes c = ((o0 * o0 + o1 * o1) + o2 * o2) - 1.0;
+  const LaneMask real = discriminant >= 0;
+  if (!any(real)) return {broadcast(0), b, real};  // every lane misses: no root to take
+  const Lanes root = sqrt_lanes(real ? discriminant : broadcast(0));
+  // copysign(root, b) for b ≠ 0.
+  const LaneMask positive = b > 0;
+  const Lanes q = positive ? b + root : b - root;
+  const LaneMask q_positive = q > 0;
+  // The near root is c/q for q > 0 and q/a for q < 0: one division picks its operands.
+  const Lanes near = (q_positive ? c : q) / (q_positive ? q : a);
+  const LaneMask near_in = (near > t_min) & (near < t_max);
+  SphereRoots out{near, b, real & near_in};
+  if (any(real & ~near_in)) {
+    const Lanes far = (q_positive ? q : c) / (q_positive ? a : q);
+    const LaneMask far_in = (far > t_min) & (far < t_max);
+    out.t = near_in ? near : far;
+    out.found = real & (near_in | far_in);
+  }
+  return out;
+}
+
 /// The batch loop for one way of taking rays to object space and normals back: Move 0 keeps
 /// the ray (identity), 1 adds the translation, 2 applies M⁻¹; Normal 0 keeps the object
 /// normal, 1 applies M's linear part (rigid, similarity), 2 the inverse transpose (affine).
-/// k_lanes rays at a time in Lanes, the scalar kernel's branches as selects; the far root's
-/// division is done only for blocks where some lane needs it, as the scalar kernel does it
-/// only for rays that need it. Lanes the vector code does not cover are redone one by one with
-/// the scalar kernel.
+/// k_lanes rays at a time in Lanes, the roots by sphere_roots. Lanes the vector code does not
+/// cover are redone one by one with the scalar kernel.
 template <int Move, int Normal>
 void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, HitBatch& out) {
   const Transform& m = instance.world_from_object;
@@ -161,7 +200,6 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
   double *t_ = out.t.data(), *px_ = out.px.data(), *py_ = out.py.data(), *pz_ = out.pz.data();
   double *nx_ = out.nx.data(), *ny_ = out.ny.data(), *nz_ = out.nz.data();
   unsigned char* hit_ = out.hit.data();
-  const Lanes zero = broadcast(0);
   bool any_redo = false;
   for (std::size_t i = 0; i < blocks; i += k_lanes) {
     const Lanes ox = load_lanes(ox_ + i), oy = load_lanes(oy_ + i), oz = load_lanes(oz_ + i);
@@ -180,30 +218,10 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
       v1 = linear_lanes(x[1], dx, dy, dz);
       v2 = linear_lanes(x[2], dx, dy, dz);
     }
-    // unit_sphere_nearest_root, its branches as selects (dot3's left-to-right sums).
-    const Lanes cx = o1 * v2 - o2 * v1, cy = o2 * v0 - o0 * v2, cz = o0 * v1 - o1 * v0;
-    const Lanes a = (v0 * v0 + v1 * v1) + v2 * v2;
-    const Lanes discriminant = a - ((cx * cx + cy * cy) + cz * cz);
-    const Lanes b = -((o0 * v0 + o1 * v1) + o2 * v2);
-    const Lanes c = ((o0 * o0 + o1 * o1) + o2 * o2) - 1.0;
-    const LaneMask real = discriminant >= 0;
-    const Lanes root = sqrt_lanes(real ? discriminant : zero);
-    // copysign(root, b) for b ≠ 0; the lanes with b = ±0 (where the sign bit decides) are
-    // redone by the scalar kernel below.
-    const LaneMask positive = b > 0;
-    const Lanes q = positive ? b + root : b - root;
-    const LaneMask q_positive = q > 0;
-    // The near root is c/q for q > 0 and q/a for q < 0: one division picks its operands.
-    const Lanes near = (q_positive ? c : q) / (q_positive ? q : a);
-    const LaneMask near_in = (near > t_min) & (near < t_max);
-    Lanes t = near;
-    LaneMask found = real & near_in;
-    if (any(real & ~near_in)) {
-      const Lanes far = (q_positive ? q : c) / (q_positive ? a : q);
-      const LaneMask far_in = (far > t_min) & (far < t_max);
-      t = near_in ? near : far;
-      found = real & (near_in | far_in);
-    }
+    const SphereRoots roots = sphere_roots(o0, o1, o2, v0, v1, v2, t_min, t_max);
+    const Lanes t = roots.t;
+    const LaneMask found = roots.found;
+    const Lanes b = roots.b;
     // The object point (the sphere's normal) and the world point, one FMA each, as `at`.
     const Lanes p0 = fma_lanes(t, v0, o0), p1 = fma_lanes(t, v1, o1), p2 = fma_lanes(t, v2, o2);
     Lanes w0 = p0, w1 = p1, w2 = p2;
@@ -268,6 +286,110 @@ inline void intersect_batch(const Instance<Sphere>& instance, const RayBatch& ra
     case TransformKind::similarity: return detail::sphere_batch_loop<2, 1>(instance, rays, out);
     case TransformKind::affine: return detail::sphere_batch_loop<2, 2>(instance, rays, out);
   }
+}
+
+/// Many transformed spheres, for one ray against all of them (a scene's leaf, a particle
+/// system): each sphere's M⁻¹ (its top three rows) as twelve arrays, so k_lanes spheres are
+/// tested in one pass of vector instructions.
+class SphereSet {
+ public:
+  SphereSet() = default;
+  explicit SphereSet(std::vector<Instance<Sphere>> spheres) : spheres_(std::move(spheres)) {
+    for (auto& column : inverse_) column.reserve(spheres_.size());
+    for (const Instance<Sphere>& s : spheres_) {
+      const Eigen::Matrix4d& g = s.world_from_object.object_from_world();
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 4; ++j) inverse_[4 * i + j].push_back(g(i, j));
+      }
+    }
+  }
+  std::size_t size() const { return spheres_.size(); }
+  const Instance<Sphere>& operator[](std::size_t i) const { return spheres_[i]; }
+  /// Entry (i, j) of M⁻¹ (i < 3, j < 4) of every sphere, in order.
+  const std::vector<double>& inverse(int i, int j) const { return inverse_[4 * i + j]; }
+
+ private:
+  std::vector<Instance<Sphere>> spheres_;
+  std::vector<double> inverse_[12];
+};
+
+/// The nearest hit among a set's spheres, and which sphere (its index) gave it.
+struct SetHit {
+  Hit hit;
+  std::size_t index = 0;
+};
+
+/// The nearest hit of `ray` among the spheres of `set` in (t_min, t_max), or nothing: what
+/// brute force over intersect(set[i], ray) gives, bit for bit, the lowest index among equal t
+/// (tests/test_batch.cpp). k_lanes spheres at a time: each one's object ray by the general
+/// path and its root by sphere_roots, t only. For identity and translation the general path
+/// gives the scalar kernel's doubles but for the sign of a zero coordinate (0·x + (−0) = +0),
+/// which matters only through b = ±0: those spheres, and the ones after the last full block,
+/// go through the scalar kernel. Only the nearest sphere's point and normal are computed, by
+/// intersect.
+inline std::optional<SetHit> intersect_nearest(const SphereSet& set, const Ray& ray) {
+  using namespace detail;
+  const std::size_t n = set.size(), blocks = n / k_lanes * k_lanes;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double* m[12];
+  for (int k = 0; k < 12; ++k) m[k] = set.inverse(k / 4, k % 4).data();
+  const Lanes t_min = broadcast(ray.t_min), t_max = broadcast(ray.t_max);
+  Lanes best_t = broadcast(inf);
+  Lanes best_index = broadcast(-1);  // sphere indices as doubles: exact below 2^53
+  double t_best = inf;
+  std::size_t best = n;
+  const auto consider = [&](std::size_t i) {
+    const Ray r = to_object_space(set[i].world_from_object, ray);
+    const std::optional<double> t = unit_sphere_nearest_root(r.origin, r.direction, r.t_min, r.t_max);
+    if (t && (*t < t_best || (*t == t_best && i < best))) {
+      t_best = *t;
+      best = i;
+    }
+  };
+  Lanes index = Lanes{};
+  for (int k = 0; k < k_lanes; ++k) index[k] = k;
+  for (std::size_t i = 0; i < blocks; i += k_lanes, index += k_lanes) {
+    Lanes o[3], v[3];
+    for (int r = 0; r < 3; ++r) {
+      const Lanes m0 = load_lanes(m[4 * r] + i), m1 = load_lanes(m[4 * r + 1] + i), m2 = load_lanes(m[4 * r + 2] + i);
+      // apply_linear's order, m_r2·z + (m_r1·y + m_r0·x), then the translation.
+      o[r] = fma_lanes(m2, broadcast(ray.origin.z()), fma_lanes(m1, broadcast(ray.origin.y()), m0 * ray.origin.x())) +
+             load_lanes(m[4 * r + 3] + i);
+      v[r] = fma_lanes(m2, broadcast(ray.direction.z()),
+                       fma_lanes(m1, broadcast(ray.direction.y()), m0 * ray.direction.x()));
+    }
+    const SphereRoots roots = sphere_roots(o[0], o[1], o[2], v[0], v[1], v[2], t_min, t_max);
+    const LaneMask redo = roots.b == 0;
+    // Strictly nearer only: an earlier block keeps its lane on equal t (it has the lower index).
+    const LaneMask nearer = roots.found & ~redo & (roots.t < best_t);
+    best_t = nearer ? roots.t : best_t;
+    best_index = nearer ? index : best_index;
+    if (any(redo)) {
+      for (int k = 0; k < k_lanes; ++k) {
+        if (redo[k]) consider(i + static_cast<std::size_t>(k));
+      }
+    }
+  }
+  for (int k = 0; k < k_lanes; ++k) {
+    if (best_index[k] < 0) continue;
+    const auto i = static_cast<std::size_t>(best_index[k]);
+    if (best_t[k] < t_best || (best_t[k] == t_best && i < best)) {
+      t_best = best_t[k];
+      best = i;
+    }
+  }
+  for (std::size_t i = blocks; i < n; ++i) consider(i);
+  if (best == n) return std::nullopt;
+  // The full hit of the sphere found: the same computation as its t, so the same t. (Were the
+  // header built with FP contraction on, against the kernel's flags, the two could differ:
+  // brute force then still answers consistently.)
+  if (const std::optional<Hit> h = intersect(set[best], ray)) return SetHit{*h, best};
+  std::optional<SetHit> nearest;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::optional<Hit> h = intersect(set[i], ray);
+    if (h && (!nearest || h->t < nearest->hit.t)) nearest = SetHit{*h, i};
+  }
+  return nearest;
 }
 
 }  // namespace rayform

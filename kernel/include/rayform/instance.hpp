@@ -43,7 +43,8 @@ RAYFORM_INLINE Eigen::Vector3d apply_linear_transposed(const Eigen::Matrix4d& m,
 /// The world ray taken to object space with M⁻¹ (`inverse`, any matrix type with at least three
 /// rows and four columns, of a transform of kind `kind`): the origin as a point, the direction
 /// as a vector, neither normalised, so t keeps its meaning. Identity costs nothing, translation
-/// an addition (bit-identical to the general path: the general path adds exact zeros).
+/// an addition: the general path's doubles, as it adds exact zeros, except that it turns a −0
+/// coordinate into +0 (0·x + (−0) = +0), which the sphere's b = −o·v can carry into its sign.
 template <class M>
 RAYFORM_INLINE Ray to_object_space(TransformKind kind, const M& inverse, const Ray& ray) {
   const auto translation = [&] { return Eigen::Vector3d(inverse(0, 3), inverse(1, 3), inverse(2, 3)); };
