@@ -155,3 +155,25 @@ TEST_CASE("Sphere set, equal t goes to the lowest index, b = +0 spheres and an e
   }
   CHECK(!intersect_nearest(SphereSet(), ray).has_value());
 }
+
+TEST_CASE("intersect_t, the t-only query, gives intersect's t bit for bit for every primitive and family", "[batch][query]") {
+  int hits = 0;
+  for (const char* family : {"benign", "far", "scale", "flat", "grazing", "surface", "axis", "extreme"}) {
+    for (const char* shape : {"sphere", "plane", "disk", "box", "cylinder", "cone", "mesh"}) {
+      for (const auto& c : cases::suite_cases(family, shape, 300, 20261212)) {
+        std::visit(
+            [&](const auto& s) {
+              const Instance instance{s, c.transform};
+              const std::optional<Hit> full = intersect(instance, c.ray);
+              const std::optional<double> t = intersect_t(instance, c.ray);
+              CAPTURE(c.id);
+              REQUIRE(t.has_value() == full.has_value());
+              if (t) REQUIRE(*t == full->t);
+              hits += t.has_value();
+            },
+            c.shape);
+      }
+    }
+  }
+  CHECK(hits > 8 * 7 * 300 / 4);
+}

@@ -90,6 +90,14 @@ std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
                    for (std::size_t i = 0; i < rays->size(); ++i) sink += sum_hits(intersect((*instances)[i], (*rays)[i]));
                    return sink;
                  }});
+  out.push_back({"fast", "t", [=] {
+                   double sink = 0;
+                   for (std::size_t i = 0; i < rays->size(); ++i) {
+                     const std::optional<double> t = intersect_t((*instances)[i], (*rays)[i]);
+                     sink += t ? *t : 0.0;
+                   }
+                   return sink;
+                 }});
   out.push_back({"fast", "occluded", [=] {
                    double sink = 0;
                    for (std::size_t i = 0; i < rays->size(); ++i) sink += occluded((*instances)[i], (*rays)[i]);
@@ -246,6 +254,14 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
         const std::optional<Hit> hit = evaluate(groups[g][i]);
         if (t.query == "intersect") {
           r.error.add(compare(hit, answer));
+        } else if (t.query == "t") {
+          // intersect_t's own answer, as a hit with only its t (no normal to compare).
+          const Case& c = groups[g][i];
+          const std::optional<double> only_t = std::visit(
+              [&](const auto& shape) { return intersect_t(Instance{shape, c.transform}, c.ray); }, c.shape);
+          Comparison compared = compare(only_t ? std::optional<Hit>(Hit{*only_t, {}, {}, {}}) : std::nullopt, answer);
+          compared.normal_radians.reset();
+          r.error.add(compared);
         } else {
           r.error.add({hit.has_value() != answer.hit.has_value(), false, std::nullopt, std::nullopt});
         }
@@ -306,7 +322,7 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
       // One ray against many objects: the group's first 64 instances as a SphereSet, and
       // options.rays / 64 of its rays (each aimed at one of those 64) against all of them, so
       // a row's ns per ray is per ray-sphere test. The scalar loop (set-one) is the kernel's t
-      // for each sphere (detail::nearest_t, as a Scene leaf does) and the nearest sphere's
+      // for each sphere (intersect_t, as a Scene leaf does) and the nearest sphere's
       // full hit; set-batch is intersect_nearest. Errors against brute force over the set.
       const std::size_t set_size = std::min<std::size_t>(64, groups[g].size());
       std::vector<Instance<Sphere>> members;
@@ -320,8 +336,7 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
         std::optional<double> best_t;
         std::size_t best = 0;
         for (std::size_t i = 0; i < set->size(); ++i) {
-          const Transform& m = (*set)[i].world_from_object;
-          const std::optional<double> t = detail::nearest_t(Sphere{}, m.kind(), m.object_from_world(), ray);
+          const std::optional<double> t = intersect_t((*set)[i], ray);
           if (t && (!best_t || *t < *best_t)) {
             best_t = t;
             best = i;
@@ -535,12 +550,12 @@ void run_bench(const BenchOptions& options, std::ostream& out) {
                                  {"transform", r.transform}, {"ns_per_ray", r.ns_per_ray},
                                  {"hit_miss_wrong", r.error.hit_miss_wrong}, {"rounds", r.rounds}};
       if (!r.scene.empty()) row["scene"] = r.scene;
-      if (r.query == "intersect") {
+      if (r.query == "intersect" || r.query == "t") {
         row["wrong_root"] = r.error.wrong_root;
         row["t_ulp_median"] = r.error.t_ulp_quantile(0.5);
         row["t_ulp_p99"] = r.error.t_ulp_quantile(0.99);
-        row["normal_rad_max"] = r.error.normal_radians_max;
       }
+      if (r.query == "intersect") row["normal_rad_max"] = r.error.normal_radians_max;
       json["results"].push_back(std::move(row));
     }
     out << json.dump(2) << '\n';
@@ -559,7 +574,7 @@ void run_bench(const BenchOptions& options, std::ostream& out) {
     fmt::print(out, "{:<10}{:<12}{:<12}{:<10}{:>9.1f}{:>9}{:>15}{:>8}\n", r.scene.empty() ? r.primitive : r.scene,
                r.scene.empty() ? r.transform : "", r.variant, r.query,
                r.ns_per_ray, r.error.hit_miss_wrong,
-               r.query == "intersect" ? fmt::format("{}", r.error.t_ulp_quantile(0.99)) : std::string("-"), r.rounds);
+               r.query != "occluded" ? fmt::format("{}", r.error.t_ulp_quantile(0.99)) : std::string("-"), r.rounds);
   }
 }
 

@@ -339,8 +339,7 @@ inline std::optional<SetHit> intersect_nearest(const SphereSet& set, const Ray& 
   double t_best = inf;
   std::size_t best = n;
   const auto consider = [&](std::size_t i) {
-    const Ray r = to_object_space(set[i].world_from_object, ray);
-    const std::optional<double> t = unit_sphere_nearest_root(r.origin, r.direction, r.t_min, r.t_max);
+    const std::optional<double> t = intersect_t(set[i], ray);
     if (t && (*t < t_best || (*t == t_best && i < best))) {
       t_best = *t;
       best = i;

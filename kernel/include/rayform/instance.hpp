@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <type_traits>
 
 #include "rayform/config.hpp"
 #include "rayform/hit.hpp"
@@ -149,6 +150,35 @@ RAYFORM_INLINE std::optional<Hit> intersect(const Instance<Sphere>& instance, co
   if (!t) return std::nullopt;
   const Eigen::Vector3d point = at(r, *t);
   return Hit{*t, at(ray, *t), normal_to_world(instance.world_from_object, point), point};
+}
+
+namespace detail {
+
+/// The t of the nearest hit of `ray` with `shape` placed by a transform of kind `kind` and
+/// inverse `inverse`, without its point or normal: the computation of intersect(instance, ray)
+/// up to its t, so the same t bit for bit.
+template <class Shape, class M>
+RAYFORM_INLINE std::optional<double> nearest_t(const Shape& shape, TransformKind kind, const M& inverse,
+                                               const Ray& ray) {
+  const Ray r = to_object_space(kind, inverse, ray);
+  if constexpr (std::is_same_v<Shape, Sphere>) {
+    return unit_sphere_nearest_root(r.origin, r.direction, r.t_min, r.t_max);
+  } else {
+    const auto found = shape.intersect(r);
+    return found ? std::optional<double>(found->t) : std::nullopt;
+  }
+}
+
+}  // namespace detail
+
+/// World space: the t of the closest hit in (t_min, t_max), or nothing; no world point and no
+/// normal (for the sphere no object point either; for the other shapes the compiler drops the
+/// object point and normal their intersect computes where it inlines it). The same t as
+/// intersect(instance, ray), bit for bit: the same computation up to t.
+template <class Shape>
+std::optional<double> intersect_t(const Instance<Shape>& instance, const Ray& ray) {
+  const Transform& m = instance.world_from_object;
+  return detail::nearest_t(instance.shape, m.kind(), m.object_from_world(), ray);
 }
 
 /// World space: whether any hit lies in (t_min, t_max). No point, no normal.

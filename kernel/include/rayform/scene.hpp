@@ -103,25 +103,6 @@ struct SceneHit {
   ObjectId object;
 };
 
-namespace detail {
-
-/// The t of the nearest hit of `ray` with `shape` placed by a transform of kind `kind` and
-/// inverse `inverse`, without its point or normal: the computation of intersect(instance, ray)
-/// up to its t, so the same t bit for bit.
-template <class Shape, class M>
-RAYFORM_INLINE std::optional<double> nearest_t(const Shape& shape, TransformKind kind, const M& inverse,
-                                               const Ray& ray) {
-  const Ray r = to_object_space(kind, inverse, ray);
-  if constexpr (std::is_same_v<Shape, Sphere>) {
-    return unit_sphere_nearest_root(r.origin, r.direction, r.t_min, r.t_max);
-  } else {
-    const auto found = shape.intersect(r);
-    return found ? std::optional<double>(found->t) : std::nullopt;
-  }
-}
-
-}  // namespace detail
-
 /// Many transformed objects of mixed primitive types. Objects are stored per type, so a test
 /// is a direct call of that type's kernel (a switch on the type, no virtual call); `build`
 /// makes a wide BVH over their world bounds (detail::WideBvh: eight children a node with
