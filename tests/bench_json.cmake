@@ -6,12 +6,12 @@ if(NOT status EQUAL 0)
   message(FATAL_ERROR "rayform bench exited with ${status}")
 endif()
 string(JSON rows LENGTH "${json}" results)
-# The box has fast (intersect, occluded), accurate, certified and seed (intersect) and float
-# (intersect, occluded): 7 tasks for each of the 5 transform kinds; with Embree also its
-# intersect and occluded: 9.
-set(expected 35)
+# The box has fast (intersect, t, occluded), accurate, certified and seed (intersect) and
+# float (intersect, occluded): 8 tasks for each of the 5 transform kinds; with Embree also its
+# intersect and occluded: 10.
+set(expected 40)
 if(EMBREE)
-  set(expected 45)
+  set(expected 50)
 endif()
 if(NOT rows EQUAL expected)
   message(FATAL_ERROR "expected ${expected} rows, got ${rows}")
@@ -23,7 +23,7 @@ foreach(i RANGE ${last})
     string(JSON value GET "${json}" results ${i} ${key})
   endforeach()
   string(JSON query GET "${json}" results ${i} query)
-  if(query STREQUAL "intersect")
+  if(query STREQUAL "intersect" OR query STREQUAL "t")
     string(JSON p99 GET "${json}" results ${i} t_ulp_p99)
   endif()
   string(JSON kind GET "${json}" results ${i} transform)
