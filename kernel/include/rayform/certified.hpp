@@ -195,10 +195,10 @@ template <class Shape>
 }  // namespace detail
 
 namespace detail {
-/// The sphere, the plane and the disk have a static filter (static_filter.hpp).
+/// The sphere, the plane, the disk and the box have a static filter (static_filter.hpp).
 template <class Shape>
-inline constexpr bool k_has_static_filter =
-    std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>;
+inline constexpr bool k_has_static_filter = std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Plane> ||
+                                            std::is_same_v<Shape, Disk> || std::is_same_v<Shape, Box>;
 
 /// The balls and, when they cannot decide, the rationals. Out of line: for the shapes with a
 /// static filter it runs only on the rays the filter leaves.
@@ -243,6 +243,8 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
       detail::StaticFilter f;
       if constexpr (std::is_same_v<Shape, Sphere>) {
         f = detail::sphere_static_filter(object_ray, radii.origin, radii.direction);
+      } else if constexpr (std::is_same_v<Shape, Box>) {
+        f = detail::box_static_filter(object_ray, radii.origin, radii.direction);
       } else {
         f = detail::planar_static_filter<std::is_same_v<Shape, Disk>>(object_ray, radii.origin, radii.direction);
       }
@@ -251,9 +253,7 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
       if (f.outcome == detail::StaticFilter::Outcome::hit) {
         answer.t_lo = detail::down(f.t - f.error);
         answer.t_hi = detail::up(f.t + f.error);
-        // The object normal as the fast kernel has it: the sphere's point, the plane's +z.
-        const Eigen::Vector3d normal = std::is_same_v<Shape, Sphere> ? f.point : Eigen::Vector3d::UnitZ();
-        answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, normal), f.point};
+        answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, f.normal), f.point};
         return answer;
       }
     }

@@ -11,6 +11,8 @@
 
 #include "rayform/config.hpp"
 #include "rayform/instance.hpp"
+#include "rayform/interval.hpp"
+#include "rayform/shapes/box.hpp"
 #include "rayform/shapes/disk.hpp"
 #include "rayform/shapes/plane.hpp"
 #include "rayform/shapes/sphere.hpp"
@@ -36,7 +38,8 @@ struct StaticFilter {
   enum class Outcome { undecided, miss, hit } outcome = Outcome::undecided;
   double t = 0;      ///< the fast kernel's t (a hit)
   double error = 0;  ///< |t − t_exact| ≤ error (a hit)
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< the fast kernel's object point (a hit)
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< the fast kernel's object point (a hit)
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< the fast kernel's object normal (a hit)
 };
 
 /// The static filters' constants: u; the absolute term each bound gets for roundings in the
@@ -44,6 +47,7 @@ struct StaticFilter {
 /// multiplied by, which covers its own evaluation (fewer than 60 roundings of non-negative
 /// terms) and the few (1 + 2u) factors the derivations drop.
 inline constexpr double k_filter_u = 0x1p-53, k_filter_tiny = 0x1p-1040, k_filter_safety = 1 + 0x1p-45;
+inline constexpr double k_infinity = std::numeric_limits<double>::infinity();
 
 /// A bound on |t̃ − x*/y*| for the kernel's t̃ = fl(x̃/ỹ), where |x̃ − x*| ≤ e_x, |ỹ − y*| ≤ e_y
 /// and |ỹ| ≥ 2e_y: |x̃/ỹ − x*/y*| = |x̃·(y* − ỹ) + ỹ·(x̃ − x*)|/(|ỹ|·|y*|) gives
@@ -145,6 +149,7 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
   out.t = t;
   out.error = e;
   out.point = at(r, t);
+  out.normal = out.point;
   return out;
 }
 
@@ -193,6 +198,94 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
   out.t = t;
   out.error = e;
   out.point = p;
+  out.normal = Eigen::Vector3d::UnitZ();
+  return out;
+}
+
+/// The box's static filter, on the fast kernel's own slab arithmetic (unit_cube_slabs, the same
+/// operations in the same order, so the same crossings and axes). Per axis, with |õ_i − o_i| ≤ r_o
+/// and |ṽ_i − v_i| ≤ r_v for the exact object ray (o, v):
+/// - ṽ_i = 0 and r_v = 0: the exact v_i is 0 and the slab holds the whole line iff |o_i| ≤ 1,
+///   decided when |õ_i| + r_o ≤ 1 or |õ_i| − r_o > 1 (each side rounded outward: down, up);
+/// - |ṽ_i| ≥ 2r_v, ṽ_i ≠ 0: the exact v_i has ṽ_i's sign, so the slab's entering and leaving
+///   crossings are the same ones; each crossing fl(fl(±1 − õ_i)/ṽ_i) is a quotient whose
+///   numerator is within u·|fl(±1 − õ_i)| + r_o of ±1 − o_i (a rounded difference is within u
+///   of its result), bounded by quotient_error;
+/// - otherwise undecided.
+/// The exact entry (exit) is the largest entering (smallest leaving) crossing, within the
+/// largest of their bounds E of the kernel's (|max a_i − max b_i| ≤ max |a_i − b_i|). The line
+/// meets the closed cube when entry ≤ exit: decided when up(entry + E_entry) ≤ down(exit −
+/// E_exit), or down(entry − E_entry) > up(exit + E_exit). Then the entry's placement in
+/// (t_min, t_max), and if it is outside the exit's, as the kernel tries them. Infinite entry or
+/// exit (no crossing on any axis) carry E = 0; an overflowed crossing or a bound that is not
+/// finite leaves the case undecided (tests/test_extreme.cpp's subnormal direction: the crossings
+/// overflow to +∞, outside (t_min, ∞), though the exact ones are finite).
+RAYFORM_INLINE StaticFilter box_static_filter(const Ray& r, double ro, double rv) {
+  using Outcome = StaticFilter::Outcome;
+  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  StaticFilter out;
+  SlabInterval<double> s;
+  double e_entry = 0, e_exit = 0;
+  bool empty = false;  // a zero-direction slab the exact line lies outside of
+  for (int i = 0; i < 3; ++i) {
+    const double o = r.origin[i], v = r.direction[i];
+    if (v == 0 && rv == 0) {
+      const double magnitude = std::abs(o);
+      if (down(magnitude - ro) > 1) {
+        empty = true;
+      } else if (!(up(magnitude + ro) <= 1)) {
+        return out;  // the line may graze the slab's face: undecided
+      }
+      continue;
+    }
+    if (!(std::abs(v) >= 2 * rv) || v == 0) return out;
+    const double n_low = -1 - o, n_high = 1 - o;
+    const double low = n_low / v, high = n_high / v;
+    const double e_low = quotient_error(low, safety * (u * std::abs(n_low) + ro + tiny), v, rv);
+    const double e_high = quotient_error(high, safety * (u * std::abs(n_high) + ro + tiny), v, rv);
+    // An overflowed crossing (a subnormal ṽ_i) is not the exact one's double, and a NaN or
+    // infinite bound would vanish in the max below: neither decides.
+    if (!(std::abs(low) < k_infinity && std::abs(high) < k_infinity && e_low < k_infinity && e_high < k_infinity)) {
+      return out;
+    }
+    const bool forward = v > 0;
+    const double enter = forward ? low : high, leave = forward ? high : low;
+    e_entry = std::max(e_entry, forward ? e_low : e_high);
+    e_exit = std::max(e_exit, forward ? e_high : e_low);
+    if (enter > s.entry) s = {enter, s.exit, i, s.exit_axis};
+    if (leave < s.exit) s = {s.entry, leave, s.entry_axis, i};
+  }
+  if (empty) {
+    out.outcome = Outcome::miss;
+    return out;
+  }
+  if (down(s.entry - e_entry) > up(s.exit + e_exit)) {
+    out.outcome = Outcome::miss;  // the exact line misses the closed cube
+    return out;
+  }
+  if (!(up(s.entry + e_entry) <= down(s.exit - e_exit))) return out;  // near an edge or corner
+  double t = s.entry, e = e_entry;
+  int axis = s.entry_axis;
+  double side = -1;
+  Placement placement = place(t, e, r);
+  if (placement == Placement::outside) {
+    t = s.exit;
+    e = e_exit;
+    axis = s.exit_axis;
+    side = 1;
+    placement = place(t, e, r);
+  }
+  if (placement == Placement::undecided) return out;
+  if (placement == Placement::outside) {
+    out.outcome = Outcome::miss;  // both exact crossings outside (t_min, t_max)
+    return out;
+  }
+  const ObjectHit<double> hit = Box::face_hit(r, t, axis, side);
+  out.outcome = Outcome::hit;
+  out.t = t;
+  out.error = e;
+  out.point = hit.point;
+  out.normal = hit.normal;
   return out;
 }
 

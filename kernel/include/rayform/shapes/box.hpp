@@ -67,8 +67,9 @@ struct Box {
     return s && (in_interval(ray, s->entry) || in_interval(ray, s->exit));
   }
 
- private:
-  /// A finite entry or exit t always has its axis (an infinite one is outside every interval).
+  /// The hit at parameter t on the face of slab `axis` that the ray enters (side −1) or leaves
+  /// (side +1) there. A finite entry or exit t always has its axis (an infinite one is outside
+  /// every interval).
   template <class T>
   static ObjectHit<T> face_hit(const BasicRay<T>& ray, T t, int axis, T side) {
     using std::copysign;
