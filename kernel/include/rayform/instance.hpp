@@ -176,7 +176,7 @@ RAYFORM_INLINE std::optional<double> nearest_t(const Shape& shape, TransformKind
 /// object point and normal their intersect computes where it inlines it). The same t as
 /// intersect(instance, ray), bit for bit: the same computation up to t.
 template <class Shape>
-std::optional<double> intersect_t(const Instance<Shape>& instance, const Ray& ray) {
+RAYFORM_INLINE std::optional<double> intersect_t(const Instance<Shape>& instance, const Ray& ray) {
   const Transform& m = instance.world_from_object;
   return detail::nearest_t(instance.shape, m.kind(), m.object_from_world(), ray);
 }
