@@ -262,9 +262,6 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
   }
 }
 
-#if defined(__GNUC__) || defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 }  // namespace detail
 
@@ -390,5 +387,9 @@ inline std::optional<SetHit> intersect_nearest(const SphereSet& set, const Ray& 
   }
   return nearest;
 }
+
+#if defined(__GNUC__) || defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 }  // namespace rayform
