@@ -195,10 +195,12 @@ template <class Shape>
 }  // namespace detail
 
 namespace detail {
-/// The sphere, the plane, the disk and the box have a static filter (static_filter.hpp).
+/// The sphere, the plane, the disk, the box and the cylinder have a static filter
+/// (static_filter.hpp).
 template <class Shape>
 inline constexpr bool k_has_static_filter = std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Plane> ||
-                                            std::is_same_v<Shape, Disk> || std::is_same_v<Shape, Box>;
+                                            std::is_same_v<Shape, Disk> || std::is_same_v<Shape, Box> ||
+                                            std::is_same_v<Shape, Cylinder>;
 
 /// The balls and, when they cannot decide, the rationals. Out of line: for the shapes with a
 /// static filter it runs only on the rays the filter leaves.
@@ -245,6 +247,8 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
         f = detail::sphere_static_filter(object_ray, radii.origin, radii.direction);
       } else if constexpr (std::is_same_v<Shape, Box>) {
         f = detail::box_static_filter(object_ray, radii.origin, radii.direction);
+      } else if constexpr (std::is_same_v<Shape, Cylinder>) {
+        f = detail::cylinder_static_filter(object_ray, radii.origin, radii.direction);
       } else {
         f = detail::planar_static_filter<std::is_same_v<Shape, Disk>>(object_ray, radii.origin, radii.direction);
       }

@@ -8,11 +8,13 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 #include "rayform/config.hpp"
 #include "rayform/instance.hpp"
 #include "rayform/interval.hpp"
 #include "rayform/shapes/box.hpp"
+#include "rayform/shapes/cylinder.hpp"
 #include "rayform/shapes/disk.hpp"
 #include "rayform/shapes/plane.hpp"
 #include "rayform/shapes/sphere.hpp"
@@ -286,6 +288,122 @@ RAYFORM_INLINE StaticFilter box_static_filter(const Ray& r, double ro, double rv
   out.error = e;
   out.point = hit.point;
   out.normal = hit.normal;
+  return out;
+}
+
+/// The bound on a point coordinate p̃_i = fl(t̃·ṽ_i + õ_i) (one FMA, as `at` and
+/// point_on_plane compute it) against the exact ray's at the exact t, when |t̃ − t*| ≤ e:
+/// r_o + |t̃|·r_v + e·(|ṽ_i| + r_v) + u·(|p̃_i| + |t̃·ṽ_i|) (the second u-term for builds
+/// without FMA, where the product rounds too), as in planar_static_filter.
+RAYFORM_INLINE double point_error(double p, double t, double v, double e, double ro, double rv) {
+  const double at_ = std::abs(t);
+  return k_filter_safety *
+         (ro + at_ * rv + e * (std::abs(v) + rv) + k_filter_u * (std::abs(p) + at_ * std::abs(v)) + k_filter_tiny);
+}
+
+/// Whether the exact x² + y² ≤ 1 for a point whose x and y are within ex, ey of (x̃, ỹ):
+/// decided as in planar_static_filter (rounded sums compare correctly with these strict tests).
+RAYFORM_INLINE Placement in_unit_disk_filter(double x, double y, double ex, double ey) {
+  const double sum = x * x + y * y;
+  const double e_sum = k_filter_safety * ((2 * std::abs(x) + ex) * ex + (2 * std::abs(y) + ey) * ey +
+                                          3 * k_filter_u * sum + k_filter_tiny);
+  if (sum + e_sum < 1) return Placement::inside;
+  if (sum - e_sum > 1) return Placement::outside;
+  return Placement::undecided;
+}
+
+/// The cylinder's static filter, on the fast kernel's own arithmetic (Cylinder::intersect: the
+/// side's roots, then the caps, each candidate kept when NearestHit accepts it). Every decision
+/// the kernel takes is taken on the exact object ray too, or the case is undecided:
+/// - the side's quadratic in x, y is the sphere's in two dimensions, with the same bounds over
+///   the xy 1-norms n_o, n_v: E_a = (2n_v + d_v)·d_v + 3u·ã, E_b = d_o·n_v + (n_o + d_o)·d_v +
+///   3u·n_o·n_v, E_c = (2n_o + d_o)·d_o + 4u·(n_o² + 1), E_D = E_a-input + (2n_o·n_v + Δw)·Δw +
+///   8u·(n_v² + (n_o·n_v)²) (ã two products and a sum, the cross product two and a difference,
+///   its square one more, the subtraction one: within gamma(6) of n_v² + (n_o·n_v)²);
+///   ã = 0 is decided only for an exact zero v_xy (r_v = 0); D̃ > E_D gives two distinct
+///   roots q̃/ã and c̃/q̃ (q̃ = −(b̃ + σ√D̃), E_q = E_b + E_s + 2u·|q̃|), whose order must be
+///   decided (their enclosures apart) as the kernel orders them by value;
+/// - a root's placement in (t_min, t_max) by `place`, and |p_z| ≤ 1 with point_error;
+/// - a cap's crossing (±1 − õ_z)/ṽ_z as the box's, against t_min and the hit kept so far
+///   (outward-rounded), and its disk test by in_unit_disk_filter.
+RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, double rv) {
+  using Outcome = StaticFilter::Outcome;
+  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  StaticFilter out;
+  const Eigen::Vector3d& o = r.origin;
+  const Eigen::Vector3d& v = r.direction;
+  bool have = false;  // the kept hit: out.t, out.error, out.point, out.normal
+  const auto keep = [&](double t, double e, const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+    have = true;
+    out.t = t;
+    out.error = e;
+    out.point = p;
+    out.normal = n;
+  };
+  // The side.
+  const double a = v.x() * v.x() + v.y() * v.y();
+  const double cross = o.x() * v.y() - o.y() * v.x();
+  const double discriminant = a - cross * cross;
+  const double n_o = std::abs(o.x()) + std::abs(o.y()), n_v = std::abs(v.x()) + std::abs(v.y());
+  const double d_o = 2 * ro, d_v = 2 * rv, n_ov = n_o * n_v;
+  const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
+  const double input_a = (2 * n_v + d_v) * d_v;
+  const double e_a = safety * (input_a + 3 * u * a + tiny);
+  const double e_d = safety * (input_a + (2 * n_ov + dw) * dw + 8 * u * (n_v * n_v + n_ov * n_ov) + tiny);
+  if (a == 0) {
+    if (!(rv == 0 && v.x() == 0 && v.y() == 0)) return out;  // the exact v_xy may be nonzero
+  } else if (discriminant < -e_d) {
+    // no real root: the exact line misses the side
+  } else {
+    if (!(discriminant > e_d) || !(a >= 2 * e_a)) return out;  // tangency, or a* near 0
+    const double b = o.x() * v.x() + o.y() * v.y();
+    const double c = o.x() * o.x() + o.y() * o.y() - 1;
+    const double root = std::sqrt(discriminant);
+    const double q = -(b + std::copysign(root, b));
+    const double e_b = safety * (d_o * n_v + (n_o + d_o) * d_v + 3 * u * n_ov + tiny);
+    const double e_c = safety * ((2 * n_o + d_o) * d_o + 4 * u * (n_o * n_o + 1) + tiny);
+    const double e_s = safety * (e_d * (1 + u) * reciprocal_bound(root) + 2 * u * root + tiny);
+    const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
+    if (!(std::abs(q) >= 2 * e_q)) return out;
+    const QuadraticRoots<double> roots = quadratic_roots(a, b, c, discriminant);
+    const double r0 = q / a, r1 = c / q;
+    const double e0 = quotient_error(r0, e_q, a, e_a), e1 = quotient_error(r1, e_c, q, e_q);
+    const bool first = r0 < r1;  // the kernel's order
+    const double e_near = first ? e0 : e1, e_far = first ? e1 : e0;
+    if (!(up(roots.near + e_near) < down(roots.far - e_far))) return out;  // the exact order too
+    for (const auto& [t, e] : {std::pair{roots.near, e_near}, std::pair{roots.far, e_far}}) {
+      const Placement placement = place(t, e, r);
+      if (placement == Placement::undecided) return out;
+      if (placement == Placement::outside) continue;
+      const Eigen::Vector3d p = at(r, t);
+      const double e_z = point_error(p.z(), t, v.z(), e, ro, rv);
+      const double height = std::abs(p.z());
+      if (up(height + e_z) <= 1) {
+        keep(t, e, p, Eigen::Vector3d(p.x(), p.y(), 0));
+        break;
+      }
+      if (!(down(height - e_z) > 1)) return out;  // near a rim: undecided
+    }
+  }
+  // The caps.
+  for (const double height : {-1.0, 1.0}) {
+    if (v.z() == 0 && rv == 0) continue;  // exactly parallel: no crossing
+    if (!(std::abs(v.z()) >= 2 * rv) || v.z() == 0) return out;
+    const double numerator = height - o.z();
+    const double t = plane_crossing(r, height);
+    const double e = quotient_error(t, safety * (u * std::abs(numerator) + ro + tiny), v.z(), rv);
+    if (!(std::abs(t) < k_infinity && e < k_infinity)) return out;
+    if (down(t - e) > r.t_min && (have ? up(t + e) < down(out.t - out.error) : t + e < r.t_max)) {
+      const Eigen::Vector3d p = point_on_plane(r, t, height);
+      const Placement disk = in_unit_disk_filter(p.x(), p.y(), point_error(p.x(), t, v.x(), e, ro, rv),
+                                                 point_error(p.y(), t, v.y(), e, ro, rv));
+      if (disk == Placement::undecided) return out;
+      if (disk == Placement::inside) keep(t, e, p, Eigen::Vector3d(0, 0, height));
+    } else if (!(up(t + e) <= r.t_min || (have ? down(t - e) >= up(out.t + out.error) : down(t - e) >= r.t_max))) {
+      return out;  // too near t_min, t_max or the hit kept: undecided
+    }
+  }
+  out.outcome = have ? Outcome::hit : Outcome::miss;
   return out;
 }
 
