@@ -270,3 +270,40 @@ TEST_CASE("Certified, the cylinder's static filter: right decisions, enclosures 
   CHECK(misses > 1000);
   CHECK(benign_decided >= benign - 1);
 }
+
+TEST_CASE("Certified, the cone's static filter: right decisions, enclosures that hold, the fast hit",
+          "[certified][reference]") {
+  long decided = 0, benign = 0, benign_decided = 0, hits = 0, misses = 0;
+  for (const std::string& family : cases::suite_names()) {
+    for (const cases::Case& c : cases::suite_cases(family, "cone", 1000, 20261212)) {
+      const Transform& m = c.transform;
+      const ObjectRayBound bound = object_ray_bound(m);
+      if (!bound.valid) continue;
+      const Ray object_ray = to_object_space(m, c.ray);
+      const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
+      const detail::StaticFilter f = detail::cone_static_filter(object_ray, r.origin, r.direction);
+      if (family == "benign") ++benign;
+      if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
+      ++decided;
+      if (family == "benign") ++benign_decided;
+      const auto exact = cases::exact_answer(c);
+      CAPTURE(family, c.id, f.t, f.error);
+      REQUIRE((f.outcome == detail::StaticFilter::Outcome::hit) == exact.hit.has_value());
+      if (!exact.hit) {
+        ++misses;
+        continue;
+      }
+      ++hits;
+      REQUIRE(f.t - f.error <= exact.hit->t_floor);
+      REQUIRE(f.t + f.error >= exact.hit->t_ceil);
+      const std::optional<Hit> fast = intersect(Instance{Cone{}, m}, c.ray);
+      REQUIRE(fast.has_value());
+      REQUIRE(fast->t == f.t);
+      REQUIRE(fast->object_point == f.point);
+    }
+  }
+  CHECK(decided > 5000);
+  CHECK(hits > 1000);
+  CHECK(misses > 1000);
+  CHECK(benign_decided >= benign - 1);
+}

@@ -195,12 +195,11 @@ template <class Shape>
 }  // namespace detail
 
 namespace detail {
-/// The sphere, the plane, the disk, the box and the cylinder have a static filter
-/// (static_filter.hpp).
+/// Every primitive but the mesh has a static filter (static_filter.hpp).
 template <class Shape>
 inline constexpr bool k_has_static_filter = std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Plane> ||
                                             std::is_same_v<Shape, Disk> || std::is_same_v<Shape, Box> ||
-                                            std::is_same_v<Shape, Cylinder>;
+                                            std::is_same_v<Shape, Cylinder> || std::is_same_v<Shape, Cone>;
 
 /// The balls and, when they cannot decide, the rationals. Out of line: for the shapes with a
 /// static filter it runs only on the rays the filter leaves.
@@ -249,6 +248,8 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
         f = detail::box_static_filter(object_ray, radii.origin, radii.direction);
       } else if constexpr (std::is_same_v<Shape, Cylinder>) {
         f = detail::cylinder_static_filter(object_ray, radii.origin, radii.direction);
+      } else if constexpr (std::is_same_v<Shape, Cone>) {
+        f = detail::cone_static_filter(object_ray, radii.origin, radii.direction);
       } else {
         f = detail::planar_static_filter<std::is_same_v<Shape, Disk>>(object_ray, radii.origin, radii.direction);
       }

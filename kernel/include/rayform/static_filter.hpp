@@ -14,6 +14,7 @@
 #include "rayform/instance.hpp"
 #include "rayform/interval.hpp"
 #include "rayform/shapes/box.hpp"
+#include "rayform/shapes/cone.hpp"
 #include "rayform/shapes/cylinder.hpp"
 #include "rayform/shapes/disk.hpp"
 #include "rayform/shapes/plane.hpp"
@@ -312,6 +313,37 @@ RAYFORM_INLINE Placement in_unit_disk_filter(double x, double y, double ex, doub
   return Placement::undecided;
 }
 
+/// A cap z = height (x² + y² ≤ 1) after the side, as Cylinder::intersect and Cone::intersect
+/// test it: its crossing (height − õ_z)/ṽ_z bounded as the box's, against t_min and the hit
+/// kept so far (`out`, if `have`; outward-rounded), then the disk test. Keeps the cap's hit in
+/// `out` when it wins; false when a decision is too close to take.
+RAYFORM_INLINE bool cap_filter(const Ray& r, double ro, double rv, double height, StaticFilter& out, bool& have) {
+  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  const Eigen::Vector3d& v = r.direction;
+  if (v.z() == 0 && rv == 0) return true;  // exactly parallel: no crossing
+  if (!(std::abs(v.z()) >= 2 * rv) || v.z() == 0) return false;
+  const double numerator = height - r.origin.z();
+  const double t = plane_crossing(r, height);
+  const double e = quotient_error(t, safety * (u * std::abs(numerator) + ro + tiny), v.z(), rv);
+  if (!(std::abs(t) < k_infinity && e < k_infinity)) return false;
+  if (down(t - e) > r.t_min && (have ? up(t + e) < down(out.t - out.error) : t + e < r.t_max)) {
+    const Eigen::Vector3d p = point_on_plane(r, t, height);
+    const Placement disk = in_unit_disk_filter(p.x(), p.y(), point_error(p.x(), t, v.x(), e, ro, rv),
+                                               point_error(p.y(), t, v.y(), e, ro, rv));
+    if (disk == Placement::undecided) return false;
+    if (disk == Placement::inside) {
+      have = true;
+      out.t = t;
+      out.error = e;
+      out.point = p;
+      out.normal = Eigen::Vector3d(0, 0, height);
+    }
+    return true;
+  }
+  // Not accepted, if decidedly so: at or before t_min, or at or after t_max or the hit kept.
+  return up(t + e) <= r.t_min || (have ? down(t - e) >= up(out.t + out.error) : down(t - e) >= r.t_max);
+}
+
 /// The cylinder's static filter, on the fast kernel's own arithmetic (Cylinder::intersect: the
 /// side's roots, then the caps, each candidate kept when NearestHit accepts it). Every decision
 /// the kernel takes is taken on the exact object ray too, or the case is undecided:
@@ -324,8 +356,7 @@ RAYFORM_INLINE Placement in_unit_disk_filter(double x, double y, double ex, doub
 ///   roots q̃/ã and c̃/q̃ (q̃ = −(b̃ + σ√D̃), E_q = E_b + E_s + 2u·|q̃|), whose order must be
 ///   decided (their enclosures apart) as the kernel orders them by value;
 /// - a root's placement in (t_min, t_max) by `place`, and |p_z| ≤ 1 with point_error;
-/// - a cap's crossing (±1 − õ_z)/ṽ_z as the box's, against t_min and the hit kept so far
-///   (outward-rounded), and its disk test by in_unit_disk_filter.
+/// - each cap by cap_filter.
 RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, double rv) {
   using Outcome = StaticFilter::Outcome;
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
@@ -387,22 +418,80 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   }
   // The caps.
   for (const double height : {-1.0, 1.0}) {
-    if (v.z() == 0 && rv == 0) continue;  // exactly parallel: no crossing
-    if (!(std::abs(v.z()) >= 2 * rv) || v.z() == 0) return out;
-    const double numerator = height - o.z();
-    const double t = plane_crossing(r, height);
-    const double e = quotient_error(t, safety * (u * std::abs(numerator) + ro + tiny), v.z(), rv);
-    if (!(std::abs(t) < k_infinity && e < k_infinity)) return out;
-    if (down(t - e) > r.t_min && (have ? up(t + e) < down(out.t - out.error) : t + e < r.t_max)) {
-      const Eigen::Vector3d p = point_on_plane(r, t, height);
-      const Placement disk = in_unit_disk_filter(p.x(), p.y(), point_error(p.x(), t, v.x(), e, ro, rv),
-                                                 point_error(p.y(), t, v.y(), e, ro, rv));
-      if (disk == Placement::undecided) return out;
-      if (disk == Placement::inside) keep(t, e, p, Eigen::Vector3d(0, 0, height));
-    } else if (!(up(t + e) <= r.t_min || (have ? down(t - e) >= up(out.t + out.error) : down(t - e) >= r.t_max))) {
-      return out;  // too near t_min, t_max or the hit kept: undecided
-    }
+    if (!cap_filter(r, ro, rv, height, out, have)) return out;
   }
+  out.outcome = have ? Outcome::hit : Outcome::miss;
+  return out;
+}
+
+/// The cone's static filter, on the fast kernel's own arithmetic (Cone::intersect). The side
+/// is the cylinder's quadratic for the Lorentz form in (x, y, w), w = (1 − z)/2: õ_w =
+/// fl(1 − õ_z)/2 is within r_o/2 + u·|õ_w| of the exact o_w and ṽ_w = −ṽ_z/2 within r_v/2, so
+/// the bounds take r_o' = max(r_o, that) and r_v' = r_v over the 1-norms of all three
+/// coordinates (the form's signs do not enlarge |Σ ±x_i·y_i| ≤ Σ|x_i|·|y_i|). D̃, a signed sum
+/// of three squared 2x2 minors, is within 3·(2n_o·n_v + Δw)·Δw of the exact D from the inputs
+/// and 24u·(n_o·n_v)² from rounding (each minor gamma(2) of n_o·n_v, its square about 5u of
+/// (n_o·n_v)², the sum and difference 2u of three such terms). ã may be of either sign (0 for a
+/// line parallel to the side): it must be at least 2E_a in magnitude. ã, b̃ and c̃ each round
+/// three products and two sums: gamma(3), taken as 4u of their absolute-value sums. The root loop checks
+/// −1 ≤ p_z ≤ 1 with point_error, and the base is cap_filter at z = −1.
+RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double rv) {
+  using Outcome = StaticFilter::Outcome;
+  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  StaticFilter out;
+  bool have = false;
+  const Eigen::Vector3d& o = r.origin;
+  const Eigen::Vector3d& v = r.direction;
+  const double ow = (1 - o.z()) / 2, vw = -v.z() / 2;
+  const double m_xw = o.x() * vw - ow * v.x();
+  const double m_yw = o.y() * vw - ow * v.y();
+  const double m_xy = o.x() * v.y() - o.y() * v.x();
+  const double discriminant = m_xw * m_xw + m_yw * m_yw - m_xy * m_xy;
+  const double ro3 = std::max(ro, safety * (ro / 2 + u * std::abs(ow) + tiny)), rv3 = rv + tiny;
+  const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(ow);
+  const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(vw);
+  const double d_o = 2 * ro3, d_v = 2 * rv3, n_ov = n_o * n_v;
+  const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
+  const double e_d = safety * (3 * (2 * n_ov + dw) * dw + 24 * u * n_ov * n_ov + tiny);
+  if (discriminant > e_d) {
+    const double a = v.x() * v.x() + v.y() * v.y() - vw * vw;
+    const double b = o.x() * v.x() + o.y() * v.y() - ow * vw;
+    const double c = o.x() * o.x() + o.y() * o.y() - ow * ow;
+    const double e_a = safety * ((2 * n_v + d_v) * d_v + 4 * u * n_v * n_v + tiny);
+    const double e_b = safety * (d_o * n_v + (n_o + d_o) * d_v + 4 * u * n_ov + tiny);
+    const double e_c = safety * ((2 * n_o + d_o) * d_o + 4 * u * n_o * n_o + tiny);
+    if (!(std::abs(a) >= 2 * e_a)) return out;  // a line nearly parallel to the side
+    const double root = std::sqrt(discriminant);
+    const double q = -(b + std::copysign(root, b));
+    const double e_s = safety * (e_d * (1 + u) * reciprocal_bound(root) + 2 * u * root + tiny);
+    const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
+    if (!(std::abs(q) >= 2 * e_q)) return out;
+    const QuadraticRoots<double> roots = quadratic_roots(a, b, c, discriminant);
+    const double r0 = q / a, r1 = c / q;
+    const double e0 = quotient_error(r0, e_q, a, e_a), e1 = quotient_error(r1, e_c, q, e_q);
+    const bool first = r0 < r1;  // the kernel's order
+    const double e_near = first ? e0 : e1, e_far = first ? e1 : e0;
+    if (!(up(roots.near + e_near) < down(roots.far - e_far))) return out;  // the exact order too
+    for (const auto& [t, e] : {std::pair{roots.near, e_near}, std::pair{roots.far, e_far}}) {
+      const Placement placement = place(t, e, r);
+      if (placement == Placement::undecided) return out;
+      if (placement == Placement::outside) continue;
+      const Eigen::Vector3d p = at(r, t);
+      const double e_z = point_error(p.z(), t, v.z(), e, ro, rv);
+      if (down(p.z() - e_z) >= -1 && up(p.z() + e_z) <= 1) {  // the lower nappe, w in [0, 1]
+        have = true;
+        out.t = t;
+        out.error = e;
+        out.point = p;
+        out.normal = Cone::side_normal(p);
+        break;
+      }
+      if (!(up(p.z() + e_z) < -1 || down(p.z() - e_z) > 1)) return out;  // near the base rim or the apex
+    }
+  } else if (!(discriminant < -e_d)) {
+    return out;  // tangency (or NaN): undecided
+  }
+  if (!cap_filter(r, ro, rv, -1.0, out, have)) return out;
   out.outcome = have ? Outcome::hit : Outcome::miss;
   return out;
 }

@@ -57,7 +57,7 @@ struct Cone {
     return intersect(ray).has_value();
   }
 
- private:
+  /// The side's outward normal at p, as intersect reports it (+z at the apex).
   template <class T>
   static Vector3<T> side_normal(const Vector3<T>& p) {
     const Vector3<T> gradient(T(2) * p.x(), T(2) * p.y(), (T(1) - p.z()) / T(2));
