@@ -447,7 +447,10 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
   const double m_yw = o.y() * vw - ow * v.y();
   const double m_xy = o.x() * v.y() - o.y() * v.x();
   const double discriminant = m_xw * m_xw + m_yw * m_yw - m_xy * m_xy;
-  const double ro3 = std::max(ro, safety * (ro / 2 + u * std::abs(ow) + tiny)), rv3 = rv + tiny;
+  const double ro3 = std::max(ro, safety * (ro / 2 + u * std::abs(ow) + tiny));
+  // −ṽ_z/2 is exact unless it underflows. (Not rv + tiny always: a subnormal r_v would make
+  // every product with it subnormal, which this CPU runs about 30 ns slower per query.)
+  const double rv3 = v.z() == 0 || std::abs(v.z()) >= 0x1p-1021 ? rv : rv + 0x1p-1074;
   const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(ow);
   const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(vw);
   const double d_o = 2 * ro3, d_v = 2 * rv3, n_ov = n_o * n_v;
