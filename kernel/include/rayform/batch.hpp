@@ -184,8 +184,11 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
   const Transform& m = instance.world_from_object;
   const Eigen::Matrix4d& g = m.object_from_world();
   const Eigen::Matrix4d& f = m.world_from_object();
-  double x[3][3], nm[3][3];
+  // M⁻¹'s entries and the normal's matrix as locals: read through `g` in the loop, they would
+  // be reloaded after every store (a double* store may alias the matrix).
+  double x[3][3], nm[3][3], shift[3];
   for (int i = 0; i < 3; ++i) {
+    shift[i] = g(i, 3);
     for (int j = 0; j < 3; ++j) {
       x[i][j] = g(i, j);
       nm[i][j] = Normal == 2 ? g(j, i) : f(i, j);
@@ -207,13 +210,13 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
     const Lanes t_min = load_lanes(t_min_ + i), t_max = load_lanes(t_max_ + i);
     Lanes o0 = ox, o1 = oy, o2 = oz, v0 = dx, v1 = dy, v2 = dz;
     if constexpr (Move == 1) {
-      o0 = ox + g(0, 3);
-      o1 = oy + g(1, 3);
-      o2 = oz + g(2, 3);
+      o0 = ox + shift[0];
+      o1 = oy + shift[1];
+      o2 = oz + shift[2];
     } else if constexpr (Move == 2) {
-      o0 = linear_lanes(x[0], ox, oy, oz) + g(0, 3);
-      o1 = linear_lanes(x[1], ox, oy, oz) + g(1, 3);
-      o2 = linear_lanes(x[2], ox, oy, oz) + g(2, 3);
+      o0 = linear_lanes(x[0], ox, oy, oz) + shift[0];
+      o1 = linear_lanes(x[1], ox, oy, oz) + shift[1];
+      o2 = linear_lanes(x[2], ox, oy, oz) + shift[2];
       v0 = linear_lanes(x[0], dx, dy, dz);
       v1 = linear_lanes(x[1], dx, dy, dz);
       v2 = linear_lanes(x[2], dx, dy, dz);
