@@ -274,9 +274,9 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
 /// unit_sphere_nearest_root, at, normal_to_world) with its branches as vector selects, the same
 /// operations in the same order, so each answer is bit-identical to intersect(instance,
 /// rays[i]) (the object point is not reported); tests/test_batch.cpp checks it. Without AVX
-/// the same code runs lane by lane. Measured in `rayform bench` (AVX-512): 4.5× (identity) to
-/// 5.1× (affine) the throughput of the scalar kernel in a loop that stores the same answers
-/// into a HitBatch, on the same rays; see docs/performance.md.
+/// the same code runs lane by lane. Measured in `rayform bench` (AVX-512): 4.6–5.2× the
+/// throughput of the scalar kernel in a loop that stores the same answers into a HitBatch, on
+/// the same rays; see docs/performance.md.
 inline void intersect_batch(const Instance<Sphere>& instance, const RayBatch& rays, HitBatch& out) {
   out.resize(rays.size());
   switch (instance.world_from_object.kind()) {

@@ -223,7 +223,10 @@ template <class Shape>
 }
 }  // namespace detail
 
-/// Certified mode, world space. The fast kernel's own computation is run on balls: the
+/// Certified mode, world space. First, for every primitive but the mesh, a static filter
+/// (static_filter.hpp): the fast kernel's doubles and a derived bound on each quantity a
+/// decision needs; when it decides, the answer is the fast kernel's hit with that bound as
+/// the enclosure. Otherwise the fast kernel's own computation is run on balls: the
 /// midpoints are the fast kernel's doubles, bit for bit, and the radii enclose the exact
 /// object-space ray (the error of the kernel's double M⁻¹ included) and every rounding after
 /// it. When every comparison is decided for every value in the balls — the exact inputs among

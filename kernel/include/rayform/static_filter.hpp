@@ -1,4 +1,4 @@
-// The certified mode's first stage for the sphere, the plane and the disk: the fast kernel's own
+// The certified mode's first stage for every primitive but the mesh: the fast kernel's own
 // doubles and an error bound of a few multiply-adds per decision (a static filter, after
 // CGAL's), no ball arithmetic.
 #pragma once
