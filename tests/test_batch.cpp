@@ -83,16 +83,6 @@ TEST_CASE("Batch, b = +0 lanes (where only the sign of zero picks the root's for
 }
 
 namespace {
-/// Brute force over the set with the scalar kernel: the nearest t, the lowest index among equal t.
-std::optional<SetHit> nearest_by_scalar(const SphereSet& set, const Ray& ray) {
-  std::optional<SetHit> nearest;
-  for (std::size_t i = 0; i < set.size(); ++i) {
-    const std::optional<Hit> h = intersect(set[i], ray);
-    if (h && (!nearest || h->t < nearest->hit.t)) nearest = SetHit{*h, i};
-  }
-  return nearest;
-}
-
 void require_same(const std::optional<SetHit>& batch, const std::optional<SetHit>& scalar) {
   REQUIRE(batch.has_value() == scalar.has_value());
   if (!scalar) return;
@@ -114,7 +104,7 @@ TEST_CASE("Sphere set, one ray against many spheres equals brute force with the 
     const SphereSet set(spheres);
     for (const auto& c : suite) {
       CAPTURE(family, c.id);
-      const auto scalar = nearest_by_scalar(set, c.ray);
+      const auto scalar = intersect_nearest_brute_force(set, c.ray);
       require_same(intersect_nearest(set, c.ray), scalar);
       hits += scalar.has_value();
       ++tested;
@@ -138,7 +128,7 @@ TEST_CASE("Sphere set, equal t goes to the lowest index, b = +0 spheres and an e
   const auto nearer = intersect_nearest(SphereSet(spheres), ray);
   REQUIRE(nearer.has_value());
   CHECK(nearer->index == 9);
-  require_same(nearer, nearest_by_scalar(SphereSet(spheres), ray));
+  require_same(nearer, intersect_nearest_brute_force(SphereSet(spheres), ray));
 
   // Rays with o·v = −0 (b = +0 for the scalar kernel, whose identity path keeps the −0s; the
   // set's general path makes them +0, so its b is −0): the set hands b = ±0 spheres to the
@@ -151,7 +141,7 @@ TEST_CASE("Sphere set, equal t goes to the lowest index, b = +0 spheres and an e
   for (int i = 0; i < 64; ++i) {
     const Ray r{{0.01 + 0.0137 * i, -0.0, -0.0}, {-0.0, 1, 1 + 0.01 * i}};
     CAPTURE(i);
-    require_same(intersect_nearest(centred, r), nearest_by_scalar(centred, r));
+    require_same(intersect_nearest(centred, r), intersect_nearest_brute_force(centred, r));
   }
   CHECK(!intersect_nearest(SphereSet(), ray).has_value());
 }
@@ -175,5 +165,5 @@ TEST_CASE("intersect_t, the t-only query, gives intersect's t bit for bit for ev
       }
     }
   }
-  CHECK(hits > 8 * 7 * 300 / 4);
+  CHECK(hits > 8 * 7 * 300 / 4);  // coverage only: the comparison reaches hits, not only misses
 }

@@ -15,6 +15,49 @@ CertifiedAnswer certified(const cases::Case& c) {
   return std::visit([&](const auto& shape) { return intersect_certified(Instance{shape, c.transform}, c.ray); }, c.shape);
 }
 
+/// How a static filter did on a shape's suites.
+struct FilterCounts {
+  long decided = 0, hits = 0, misses = 0, benign = 0, benign_decided = 0;
+};
+
+/// Runs a static filter alone (`filter(object_ray, r_o, r_v)`) on `count` cases of every
+/// family of `Shape` and requires what it decides to be right: hit/miss as the reference's,
+/// the enclosure [t − E, t + E] around the exact t, and a decided hit the fast kernel's own
+/// (t and object point). Returns the counts, for each test's coverage checks.
+template <class Shape, class Filter>
+FilterCounts check_static_filter(Filter filter, std::size_t count, std::uint64_t seed) {
+  FilterCounts n;
+  for (const std::string& family : cases::suite_names()) {
+    for (const cases::Case& c : cases::suite_cases(family, Shape::name, count, seed)) {
+      const Transform& m = c.transform;
+      const ObjectRayBound bound = object_ray_bound(m);
+      if (!bound.valid) continue;
+      const Ray object_ray = to_object_space(m, c.ray);
+      const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
+      const detail::StaticFilter f = filter(object_ray, r.origin, r.direction);
+      if (family == "benign") ++n.benign;
+      if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
+      ++n.decided;
+      if (family == "benign") ++n.benign_decided;
+      const auto exact = cases::exact_answer(c);
+      CAPTURE(Shape::name, family, c.id, f.t, f.error);
+      REQUIRE((f.outcome == detail::StaticFilter::Outcome::hit) == exact.hit.has_value());
+      if (!exact.hit) {
+        ++n.misses;
+        continue;
+      }
+      ++n.hits;
+      REQUIRE(f.t - f.error <= exact.hit->t_floor);
+      REQUIRE(f.t + f.error >= exact.hit->t_ceil);
+      const std::optional<Hit> fast = intersect(Instance{Shape{}, m}, c.ray);
+      REQUIRE(fast.has_value());
+      REQUIRE(fast->t == f.t);
+      REQUIRE(fast->object_point == f.point);
+    }
+  }
+  return n;
+}
+
 }  // namespace
 
 TEST_CASE("Certified, exact decisions and enclosures that hold on every family of every primitive",
@@ -115,33 +158,11 @@ TEST_CASE("Certified, the error of the kernel's own inverse is inside the enclos
 
 TEST_CASE("Certified, the sphere's static filter: its decisions are the reference's and its enclosures hold",
           "[certified][reference]") {
-  // The filter alone, on every family: whatever it decides must be right, and it must decide
-  // nearly every benign case (else the ball filter does the work and the mode is slow).
-  long decided = 0, benign = 0, benign_decided = 0;
-  for (const std::string& family : cases::suite_names()) {
-    for (const cases::Case& c : cases::suite_cases(family, "sphere", 1500, 20261224)) {
-      const CertifiedInstance<Sphere> prepared = certify(Instance{Sphere{}, c.transform});
-      if (!prepared.bound.valid) continue;
-      const Ray object_ray = to_object_space(c.transform, c.ray);
-      const detail::ObjectRayRadii r = detail::radii(c.ray, prepared.bound);
-      const detail::StaticFilter f = detail::sphere_static_filter(object_ray, r.origin, r.direction);
-      if (family == "benign") ++benign;
-      if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
-      ++decided;
-      if (family == "benign") ++benign_decided;
-      const auto exact = cases::exact_answer(c);
-      CAPTURE(family, c.ray.origin.transpose(), c.ray.direction.transpose(), f.t, f.error);
-      REQUIRE((f.outcome == detail::StaticFilter::Outcome::hit) == exact.hit.has_value());
-      if (!exact.hit) continue;
-      REQUIRE(f.t - f.error <= exact.hit->t_floor);
-      REQUIRE(f.t + f.error >= exact.hit->t_ceil);
-      const std::optional<Hit> fast = intersect(Instance{Sphere{}, c.transform}, c.ray);
-      REQUIRE(fast.has_value());
-      REQUIRE(fast->t == f.t);
-    }
-  }
-  CHECK(decided > 6000);
-  CHECK(benign_decided >= benign - 1);
+  // Whatever it decides must be right, and it must decide nearly every benign case (else the
+  // ball filter does the work and the mode is slow). The counts only check coverage.
+  const FilterCounts n = check_static_filter<Sphere>(detail::sphere_static_filter, 1500, 20261224);
+  CHECK(n.decided > 6000);
+  CHECK(n.benign_decided >= n.benign - 1);
 }
 
 TEST_CASE("Certified, reciprocal_bound is an upper bound on 1/|x| within a factor 2", "[certified]") {
@@ -163,147 +184,23 @@ TEST_CASE("Certified, reciprocal_bound is an upper bound on 1/|x| within a facto
 
 TEST_CASE("Certified, the plane's and the disk's static filter: right decisions, enclosures that hold",
           "[certified][reference]") {
-  for (const std::string shape : {"plane", "disk"}) {
-    long decided = 0, benign = 0, benign_decided = 0;
-    for (const std::string& family : cases::suite_names()) {
-      for (const cases::Case& c : cases::suite_cases(family, shape, 1000, 20261226)) {
-        const Transform& m = c.transform;
-        const ObjectRayBound bound = object_ray_bound(m);
-        if (!bound.valid) continue;
-        const Ray object_ray = to_object_space(m, c.ray);
-        const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
-        const detail::StaticFilter f = shape == "plane"
-                                           ? detail::planar_static_filter<false>(object_ray, r.origin, r.direction)
-                                           : detail::planar_static_filter<true>(object_ray, r.origin, r.direction);
-        if (family == "benign") ++benign;
-        if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
-        ++decided;
-        if (family == "benign") ++benign_decided;
-        const auto exact = cases::exact_answer(c);
-        CAPTURE(shape, family, c.ray.origin.transpose(), c.ray.direction.transpose(), f.t, f.error);
-        REQUIRE((f.outcome == detail::StaticFilter::Outcome::hit) == exact.hit.has_value());
-        if (!exact.hit) continue;
-        REQUIRE(f.t - f.error <= exact.hit->t_floor);
-        REQUIRE(f.t + f.error >= exact.hit->t_ceil);
-        const std::optional<Hit> fast = shape == "plane" ? intersect(Instance{Plane{}, m}, c.ray)
-                                                         : intersect(Instance{Disk{}, m}, c.ray);
-        REQUIRE(fast.has_value());
-        REQUIRE(fast->t == f.t);
-      }
-    }
-    CAPTURE(shape);
-    CHECK(decided > 4000);
-    CHECK(benign_decided >= benign - 1);
+  for (const FilterCounts& n : {check_static_filter<Plane>(detail::planar_static_filter<false>, 1000, 20261226),
+                                check_static_filter<Disk>(detail::planar_static_filter<true>, 1000, 20261226)}) {
+    CHECK(n.decided > 4000);
+    CHECK(n.benign_decided >= n.benign - 1);
   }
 }
 
-TEST_CASE("Certified, the box's static filter: right decisions, enclosures that hold, the fast hit",
+TEST_CASE("Certified, the box's, cylinder's and cone's static filters: right decisions, enclosures that hold",
           "[certified][reference]") {
-  long decided = 0, benign = 0, benign_decided = 0, hits = 0, misses = 0;
-  for (const std::string& family : cases::suite_names()) {
-    for (const cases::Case& c : cases::suite_cases(family, "box", 1000, 20261212)) {
-      const Transform& m = c.transform;
-      const ObjectRayBound bound = object_ray_bound(m);
-      if (!bound.valid) continue;
-      const Ray object_ray = to_object_space(m, c.ray);
-      const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
-      const detail::StaticFilter f = detail::box_static_filter(object_ray, r.origin, r.direction);
-      if (family == "benign") ++benign;
-      if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
-      ++decided;
-      if (family == "benign") ++benign_decided;
-      const auto exact = cases::exact_answer(c);
-      CAPTURE(family, c.id, f.t, f.error);
-      REQUIRE((f.outcome == detail::StaticFilter::Outcome::hit) == exact.hit.has_value());
-      if (!exact.hit) {
-        ++misses;
-        continue;
-      }
-      ++hits;
-      REQUIRE(f.t - f.error <= exact.hit->t_floor);
-      REQUIRE(f.t + f.error >= exact.hit->t_ceil);
-      const std::optional<Hit> fast = intersect(Instance{Box{}, m}, c.ray);
-      REQUIRE(fast.has_value());
-      REQUIRE(fast->t == f.t);
-      REQUIRE(fast->object_point == f.point);
-    }
+  // The counts only check coverage (decided on 8 families x 1000 cases: box 5627, cylinder
+  // 5210, cone 5473 when written): both outcomes reached, every benign case decided.
+  for (const FilterCounts& n : {check_static_filter<Box>(detail::box_static_filter, 1000, 20261212),
+                                check_static_filter<Cylinder>(detail::cylinder_static_filter, 1000, 20261212),
+                                check_static_filter<Cone>(detail::cone_static_filter, 1000, 20261212)}) {
+    CHECK(n.decided > 5000);
+    CHECK(n.hits > 1000);
+    CHECK(n.misses > 1000);
+    CHECK(n.benign_decided >= n.benign - 1);
   }
-  CHECK(decided > 5000);
-  CHECK(hits > 1000);
-  CHECK(misses > 1000);
-  CHECK(benign_decided >= benign - 1);
-}
-
-TEST_CASE("Certified, the cylinder's static filter: right decisions, enclosures that hold, the fast hit",
-          "[certified][reference]") {
-  long decided = 0, benign = 0, benign_decided = 0, hits = 0, misses = 0;
-  for (const std::string& family : cases::suite_names()) {
-    for (const cases::Case& c : cases::suite_cases(family, "cylinder", 1000, 20261212)) {
-      const Transform& m = c.transform;
-      const ObjectRayBound bound = object_ray_bound(m);
-      if (!bound.valid) continue;
-      const Ray object_ray = to_object_space(m, c.ray);
-      const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
-      const detail::StaticFilter f = detail::cylinder_static_filter(object_ray, r.origin, r.direction);
-      if (family == "benign") ++benign;
-      if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
-      ++decided;
-      if (family == "benign") ++benign_decided;
-      const auto exact = cases::exact_answer(c);
-      CAPTURE(family, c.id, f.t, f.error);
-      REQUIRE((f.outcome == detail::StaticFilter::Outcome::hit) == exact.hit.has_value());
-      if (!exact.hit) {
-        ++misses;
-        continue;
-      }
-      ++hits;
-      REQUIRE(f.t - f.error <= exact.hit->t_floor);
-      REQUIRE(f.t + f.error >= exact.hit->t_ceil);
-      const std::optional<Hit> fast = intersect(Instance{Cylinder{}, m}, c.ray);
-      REQUIRE(fast.has_value());
-      REQUIRE(fast->t == f.t);
-      REQUIRE(fast->object_point == f.point);
-    }
-  }
-  CHECK(decided > 5000);
-  CHECK(hits > 1000);
-  CHECK(misses > 1000);
-  CHECK(benign_decided >= benign - 1);
-}
-
-TEST_CASE("Certified, the cone's static filter: right decisions, enclosures that hold, the fast hit",
-          "[certified][reference]") {
-  long decided = 0, benign = 0, benign_decided = 0, hits = 0, misses = 0;
-  for (const std::string& family : cases::suite_names()) {
-    for (const cases::Case& c : cases::suite_cases(family, "cone", 1000, 20261212)) {
-      const Transform& m = c.transform;
-      const ObjectRayBound bound = object_ray_bound(m);
-      if (!bound.valid) continue;
-      const Ray object_ray = to_object_space(m, c.ray);
-      const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
-      const detail::StaticFilter f = detail::cone_static_filter(object_ray, r.origin, r.direction);
-      if (family == "benign") ++benign;
-      if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
-      ++decided;
-      if (family == "benign") ++benign_decided;
-      const auto exact = cases::exact_answer(c);
-      CAPTURE(family, c.id, f.t, f.error);
-      REQUIRE((f.outcome == detail::StaticFilter::Outcome::hit) == exact.hit.has_value());
-      if (!exact.hit) {
-        ++misses;
-        continue;
-      }
-      ++hits;
-      REQUIRE(f.t - f.error <= exact.hit->t_floor);
-      REQUIRE(f.t + f.error >= exact.hit->t_ceil);
-      const std::optional<Hit> fast = intersect(Instance{Cone{}, m}, c.ray);
-      REQUIRE(fast.has_value());
-      REQUIRE(fast->t == f.t);
-      REQUIRE(fast->object_point == f.point);
-    }
-  }
-  CHECK(decided > 5000);
-  CHECK(hits > 1000);
-  CHECK(misses > 1000);
-  CHECK(benign_decided >= benign - 1);
 }

@@ -302,16 +302,7 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
       const Task scalar{"fast-one", "intersect", [=] {
                           HitBatch& out = *scalar_hits;
                           for (std::size_t i = 0; i < scalar_rays->size(); ++i) {
-                            const auto h = intersect(*instance, (*scalar_rays)[i]);
-                            out.hit[i] = h.has_value();
-                            if (!h) continue;
-                            out.t[i] = h->t;
-                            out.px[i] = h->point.x();
-                            out.py[i] = h->point.y();
-                            out.pz[i] = h->point.z();
-                            out.nx[i] = h->normal.x();
-                            out.ny[i] = h->normal.y();
-                            out.nz[i] = h->normal.z();
+                            out.set(i, intersect(*instance, (*scalar_rays)[i]));
                           }
                           return out.t.back();
                         }};
@@ -363,11 +354,8 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
       for (const Task& t : {set_scalar, set_simd}) {
         Result r{primitive, t.variant, t.query, to_string(k_kinds[g]), 0, {}, 0, {}};
         for (const Ray& ray : *set_rays) {
-          std::optional<Hit> truth;
-          for (std::size_t i = 0; i < set->size(); ++i) {
-            const std::optional<Hit> h = intersect((*set)[i], ray);
-            if (h && (!truth || h->t < truth->t)) truth = h;
-          }
+          const std::optional<SetHit> nearest = intersect_nearest_brute_force(*set, ray);
+          const std::optional<Hit> truth = nearest ? std::optional<Hit>(nearest->hit) : std::nullopt;
           const std::optional<Hit> answer = t.variant == "set-one" ? scalar_nearest(ray) : [&]() -> std::optional<Hit> {
             const auto h = intersect_nearest(*set, ray);
             return h ? std::optional<Hit>(h->hit) : std::nullopt;

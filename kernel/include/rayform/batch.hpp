@@ -46,6 +46,18 @@ struct HitBatch {
     for (auto* v : {&t, &px, &py, &pz, &nx, &ny, &nz}) v->resize(n);
     hit.resize(n);
   }
+  /// Stores answer i: its hit flag and, for a hit, t, the point and the normal.
+  void set(std::size_t i, const std::optional<Hit>& h) {
+    hit[i] = h.has_value();
+    if (!h) return;
+    t[i] = h->t;
+    px[i] = h->point.x();
+    py[i] = h->point.y();
+    pz[i] = h->point.z();
+    nx[i] = h->normal.x();
+    ny[i] = h->normal.y();
+    nz[i] = h->normal.z();
+  }
   std::optional<Hit> operator[](std::size_t i) const {
     if (!hit[i]) return std::nullopt;
     return Hit{t[i], {px[i], py[i], pz[i]}, {nx[i], ny[i], nz[i]}, {}};
@@ -252,16 +264,7 @@ void sphere_batch_loop(const Instance<Sphere>& instance, const RayBatch& rays, H
   // The scalar kernel for the lanes marked, if any, and for the rays after the last full block.
   for (std::size_t j = any_redo ? 0 : blocks; j < n; ++j) {
     if (j < blocks && out.hit[j] != 2) continue;
-    const std::optional<Hit> h = intersect(instance, rays[j]);
-    out.hit[j] = h.has_value();
-    if (!h) continue;
-    out.t[j] = h->t;
-    out.px[j] = h->point.x();
-    out.py[j] = h->point.y();
-    out.pz[j] = h->point.z();
-    out.nx[j] = h->normal.x();
-    out.ny[j] = h->normal.y();
-    out.nz[j] = h->normal.z();
+    out.set(j, intersect(instance, rays[j]));
   }
 }
 
@@ -318,6 +321,17 @@ struct SetHit {
   Hit hit;
   std::size_t index = 0;
 };
+
+/// Brute force over the set with the scalar kernel: the nearest hit, the lowest index among
+/// equal t. What intersect_nearest must equal.
+inline std::optional<SetHit> intersect_nearest_brute_force(const SphereSet& set, const Ray& ray) {
+  std::optional<SetHit> nearest;
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    const std::optional<Hit> h = intersect(set[i], ray);
+    if (h && (!nearest || h->t < nearest->hit.t)) nearest = SetHit{*h, i};
+  }
+  return nearest;
+}
 
 /// The nearest hit of `ray` among the spheres of `set` in (t_min, t_max), or nothing: what
 /// brute force over intersect(set[i], ray) gives, bit for bit, the lowest index among equal t
@@ -383,12 +397,7 @@ inline std::optional<SetHit> intersect_nearest(const SphereSet& set, const Ray& 
   // header built with FP contraction on, against the kernel's flags, the two could differ:
   // brute force then still answers consistently.)
   if (const std::optional<Hit> h = intersect(set[best], ray)) return SetHit{*h, best};
-  std::optional<SetHit> nearest;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::optional<Hit> h = intersect(set[i], ray);
-    if (h && (!nearest || h->t < nearest->hit.t)) nearest = SetHit{*h, i};
-  }
-  return nearest;
+  return intersect_nearest_brute_force(set, ray);
 }
 
 #if defined(__GNUC__) || defined(__clang__)

@@ -313,6 +313,55 @@ RAYFORM_INLINE Placement in_unit_disk_filter(double x, double y, double ex, doub
   return Placement::undecided;
 }
 
+/// Records a candidate the kernel keeps (NearestHit::keep) as the filter's hit so far.
+RAYFORM_INLINE void keep_hit(StaticFilter& out, bool& have, double t, double e, const Eigen::Vector3d& p,
+                             const Eigen::Vector3d& normal) {
+  have = true;
+  out.t = t;
+  out.error = e;
+  out.point = p;
+  out.normal = normal;
+}
+
+/// The side of the cylinder or the cone: the kernel's quadratic_roots(ã, b̃, c̃, D̃), for D̃ > E_D
+/// and |ã| ≥ 2E_a (the caller's checks), and its root loop (Cylinder/Cone::intersect: the near
+/// root, then the far one, each kept when NearestHit accepts it and its point has −1 ≤ p_z ≤ 1).
+/// Bounds as the sphere's: √D̃ within E_s = E_D·(1 + u)/√D̃ + 2u·√D̃, q̃ = −(b̃ + σ√D̃) within
+/// E_q = E_b + E_s + 2u·|q̃| (|q̃| ≥ 2E_q keeps its sign), the roots q̃/ã and c̃/q̃ by
+/// quotient_error; their order must be decided (their enclosures apart), as the kernel orders
+/// them by value; each root's placement by `place` and its height by point_error. Keeps the
+/// side's hit in `out` (its normal from `normal(p)`); false when a decision is too close to take.
+template <class Normal>
+RAYFORM_INLINE bool side_filter(const Ray& r, double ro, double rv, double a, double b, double c, double discriminant,
+                                double e_a, double e_b, double e_c, double e_d, Normal normal, StaticFilter& out,
+                                bool& have) {
+  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  const double root = std::sqrt(discriminant);
+  const double q = -(b + std::copysign(root, b));
+  const double e_s = safety * (e_d * (1 + u) * reciprocal_bound(root) + 2 * u * root + tiny);
+  const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
+  if (!(std::abs(q) >= 2 * e_q)) return false;
+  const QuadraticRoots<double> roots = quadratic_roots(a, b, c, discriminant);
+  const double r0 = q / a, r1 = c / q;
+  const double e0 = quotient_error(r0, e_q, a, e_a), e1 = quotient_error(r1, e_c, q, e_q);
+  const bool first = r0 < r1;  // the kernel's order
+  const double e_near = first ? e0 : e1, e_far = first ? e1 : e0;
+  if (!(up(roots.near + e_near) < down(roots.far - e_far))) return false;  // the exact order too
+  for (const auto& [t, e] : {std::pair{roots.near, e_near}, std::pair{roots.far, e_far}}) {
+    const Placement placement = place(t, e, r);
+    if (placement == Placement::undecided) return false;
+    if (placement == Placement::outside) continue;
+    const Eigen::Vector3d p = at(r, t);
+    const double e_z = point_error(p.z(), t, r.direction.z(), e, ro, rv);
+    if (down(p.z() - e_z) >= -1 && up(p.z() + e_z) <= 1) {
+      keep_hit(out, have, t, e, p, normal(p));
+      return true;  // the near root, if it counts, is nearer than the far one
+    }
+    if (!(up(p.z() + e_z) < -1 || down(p.z() - e_z) > 1)) return false;  // near a rim or the apex
+  }
+  return true;
+}
+
 /// A cap z = height (x² + y² ≤ 1) after the side, as Cylinder::intersect and Cone::intersect
 /// test it: its crossing (height − õ_z)/ṽ_z bounded as the box's, against t_min and the hit
 /// kept so far (`out`, if `have`; outward-rounded), then the disk test. Keeps the cap's hit in
@@ -331,13 +380,7 @@ RAYFORM_INLINE bool cap_filter(const Ray& r, double ro, double rv, double height
     const Placement disk = in_unit_disk_filter(p.x(), p.y(), point_error(p.x(), t, v.x(), e, ro, rv),
                                                point_error(p.y(), t, v.y(), e, ro, rv));
     if (disk == Placement::undecided) return false;
-    if (disk == Placement::inside) {
-      have = true;
-      out.t = t;
-      out.error = e;
-      out.point = p;
-      out.normal = Eigen::Vector3d(0, 0, height);
-    }
+    if (disk == Placement::inside) keep_hit(out, have, t, e, p, Eigen::Vector3d(0, 0, height));
     return true;
   }
   // Not accepted, if decidedly so: at or before t_min, or at or after t_max or the hit kept.
@@ -355,7 +398,7 @@ RAYFORM_INLINE bool cap_filter(const Ray& r, double ro, double rv, double height
 ///   ã = 0 is decided only for an exact zero v_xy (r_v = 0); D̃ > E_D gives two distinct
 ///   roots q̃/ã and c̃/q̃ (q̃ = −(b̃ + σ√D̃), E_q = E_b + E_s + 2u·|q̃|), whose order must be
 ///   decided (their enclosures apart) as the kernel orders them by value;
-/// - a root's placement in (t_min, t_max) by `place`, and |p_z| ≤ 1 with point_error;
+/// - the roots and their loop by side_filter (|p_z| ≤ 1 is −1 ≤ p_z ≤ 1);
 /// - each cap by cap_filter.
 RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, double rv) {
   using Outcome = StaticFilter::Outcome;
@@ -363,14 +406,7 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   StaticFilter out;
   const Eigen::Vector3d& o = r.origin;
   const Eigen::Vector3d& v = r.direction;
-  bool have = false;  // the kept hit: out.t, out.error, out.point, out.normal
-  const auto keep = [&](double t, double e, const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
-    have = true;
-    out.t = t;
-    out.error = e;
-    out.point = p;
-    out.normal = n;
-  };
+  bool have = false;  // whether `out` holds a kept hit
   // The side.
   const double a = v.x() * v.x() + v.y() * v.y();
   const double cross = o.x() * v.y() - o.y() * v.x();
@@ -383,38 +419,14 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   const double e_d = safety * (input_a + (2 * n_ov + dw) * dw + 8 * u * (n_v * n_v + n_ov * n_ov) + tiny);
   if (a == 0) {
     if (!(rv == 0 && v.x() == 0 && v.y() == 0)) return out;  // the exact v_xy may be nonzero
-  } else if (discriminant < -e_d) {
-    // no real root: the exact line misses the side
-  } else {
+  } else if (!(discriminant < -e_d)) {  // not a decided miss of the side: two real roots, or undecided
     if (!(discriminant > e_d) || !(a >= 2 * e_a)) return out;  // tangency, or a* near 0
     const double b = o.x() * v.x() + o.y() * v.y();
     const double c = o.x() * o.x() + o.y() * o.y() - 1;
-    const double root = std::sqrt(discriminant);
-    const double q = -(b + std::copysign(root, b));
     const double e_b = safety * (d_o * n_v + (n_o + d_o) * d_v + 3 * u * n_ov + tiny);
     const double e_c = safety * ((2 * n_o + d_o) * d_o + 4 * u * (n_o * n_o + 1) + tiny);
-    const double e_s = safety * (e_d * (1 + u) * reciprocal_bound(root) + 2 * u * root + tiny);
-    const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
-    if (!(std::abs(q) >= 2 * e_q)) return out;
-    const QuadraticRoots<double> roots = quadratic_roots(a, b, c, discriminant);
-    const double r0 = q / a, r1 = c / q;
-    const double e0 = quotient_error(r0, e_q, a, e_a), e1 = quotient_error(r1, e_c, q, e_q);
-    const bool first = r0 < r1;  // the kernel's order
-    const double e_near = first ? e0 : e1, e_far = first ? e1 : e0;
-    if (!(up(roots.near + e_near) < down(roots.far - e_far))) return out;  // the exact order too
-    for (const auto& [t, e] : {std::pair{roots.near, e_near}, std::pair{roots.far, e_far}}) {
-      const Placement placement = place(t, e, r);
-      if (placement == Placement::undecided) return out;
-      if (placement == Placement::outside) continue;
-      const Eigen::Vector3d p = at(r, t);
-      const double e_z = point_error(p.z(), t, v.z(), e, ro, rv);
-      const double height = std::abs(p.z());
-      if (up(height + e_z) <= 1) {
-        keep(t, e, p, Eigen::Vector3d(p.x(), p.y(), 0));
-        break;
-      }
-      if (!(down(height - e_z) > 1)) return out;  // near a rim: undecided
-    }
+    const auto side_normal = [](const Eigen::Vector3d& p) { return Eigen::Vector3d(p.x(), p.y(), 0); };
+    if (!side_filter(r, ro, rv, a, b, c, discriminant, e_a, e_b, e_c, e_d, side_normal, out, have)) return out;
   }
   // The caps.
   for (const double height : {-1.0, 1.0}) {
@@ -433,8 +445,8 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
 /// and 24u·(n_o·n_v)² from rounding (each minor gamma(2) of n_o·n_v, its square about 5u of
 /// (n_o·n_v)², the sum and difference 2u of three such terms). ã may be of either sign (0 for a
 /// line parallel to the side): it must be at least 2E_a in magnitude. ã, b̃ and c̃ each round
-/// three products and two sums: gamma(3), taken as 4u of their absolute-value sums. The root loop checks
-/// −1 ≤ p_z ≤ 1 with point_error, and the base is cap_filter at z = −1.
+/// three products and two sums: gamma(3), taken as 4u of their absolute-value sums. The roots
+/// and their loop are side_filter's, the base is cap_filter at z = −1.
 RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double rv) {
   using Outcome = StaticFilter::Outcome;
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
@@ -464,33 +476,8 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
     const double e_b = safety * (d_o * n_v + (n_o + d_o) * d_v + 4 * u * n_ov + tiny);
     const double e_c = safety * ((2 * n_o + d_o) * d_o + 4 * u * n_o * n_o + tiny);
     if (!(std::abs(a) >= 2 * e_a)) return out;  // a line nearly parallel to the side
-    const double root = std::sqrt(discriminant);
-    const double q = -(b + std::copysign(root, b));
-    const double e_s = safety * (e_d * (1 + u) * reciprocal_bound(root) + 2 * u * root + tiny);
-    const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
-    if (!(std::abs(q) >= 2 * e_q)) return out;
-    const QuadraticRoots<double> roots = quadratic_roots(a, b, c, discriminant);
-    const double r0 = q / a, r1 = c / q;
-    const double e0 = quotient_error(r0, e_q, a, e_a), e1 = quotient_error(r1, e_c, q, e_q);
-    const bool first = r0 < r1;  // the kernel's order
-    const double e_near = first ? e0 : e1, e_far = first ? e1 : e0;
-    if (!(up(roots.near + e_near) < down(roots.far - e_far))) return out;  // the exact order too
-    for (const auto& [t, e] : {std::pair{roots.near, e_near}, std::pair{roots.far, e_far}}) {
-      const Placement placement = place(t, e, r);
-      if (placement == Placement::undecided) return out;
-      if (placement == Placement::outside) continue;
-      const Eigen::Vector3d p = at(r, t);
-      const double e_z = point_error(p.z(), t, v.z(), e, ro, rv);
-      if (down(p.z() - e_z) >= -1 && up(p.z() + e_z) <= 1) {  // the lower nappe, w in [0, 1]
-        have = true;
-        out.t = t;
-        out.error = e;
-        out.point = p;
-        out.normal = Cone::side_normal(p);
-        break;
-      }
-      if (!(up(p.z() + e_z) < -1 || down(p.z() - e_z) > 1)) return out;  // near the base rim or the apex
-    }
+    const auto side_normal = [](const Eigen::Vector3d& p) { return Cone::side_normal(p); };
+    if (!side_filter(r, ro, rv, a, b, c, discriminant, e_a, e_b, e_c, e_d, side_normal, out, have)) return out;
   } else if (!(discriminant < -e_d)) {
     return out;  // tangency (or NaN): undecided
   }
