@@ -50,3 +50,37 @@ TEST_CASE("Accurate, faithful t and near-exact normals on every primitive's well
     }
   }
 }
+
+TEST_CASE("Accurate, identity and translation transforms: the shortcuts stay faithful and unit", "[accurate][reference]") {
+  // The near path's shortcuts apply only here: the plane's and the disk's t taken as the fast
+  // kernel's under the identity (one correctly rounded division), the faces' axis normals and
+  // the sphere's refined point used as unit normals without normalising. The benign family's
+  // object-space rays, placed by the identity and by a translation.
+  const cases::Evaluator accurate = cases::evaluator("accurate");
+  const Transform move = Transform::translate({3.25, -7.5, 1e3 / 3});
+  for (const std::string& shape : cases::shape_names()) {
+    long hits = 0;
+    for (const cases::Case& benign : cases::suite_cases("benign", shape, 200, 20261215)) {
+      const Ray object_ray = to_object_space(benign.transform, benign.ray);
+      for (const Transform& m : {Transform(), move}) {
+        const Eigen::Vector3d offset = m.world_from_object().topRightCorner<3, 1>();
+        const cases::Case c{benign.id, benign.shape, m, Ray{object_ray.origin + offset, object_ray.direction}};
+        CAPTURE(shape, c.id.dump(), to_string(m.kind()), c.ray.origin.transpose(), c.ray.direction.transpose());
+        const auto exact = cases::exact_answer(c);
+        const auto hit = accurate(c);
+        REQUIRE(hit.has_value() == exact.hit.has_value());
+        if (!hit) continue;
+        ++hits;
+        CAPTURE(hit->t, exact.hit->rounded.t);
+        REQUIRE(ulp_distance(hit->t, exact.hit->rounded.t) <= 1);
+        // Three squares, a sum, a root and a division when normalised; within 2.5u of 1 by
+        // the test that skips it for the sphere; exact for an axis normal.
+        REQUIRE(std::abs(hit->normal.norm() - 1) <= 4 * unit_roundoff<double>);
+        const double point_error = gamma(8) * (hit->object_point.norm() + 1);
+        REQUIRE(*cases::compare(hit, exact).normal_radians <=
+                testing::normal_angle_bound(c.transform, *hit, c.shape, point_error));
+      }
+    }
+    CHECK(hits >= 200);  // about half of the 2 × 200 rays hit
+  }
+}

@@ -3,7 +3,10 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
+#include <limits>
 #include <optional>
+#include <type_traits>
 
 #include "rayform/double_double.hpp"
 #include "rayform/instance.hpp"
@@ -41,7 +44,8 @@ namespace detail {
 /// y = A⁻¹·d for a pair d, by the kernel's inverse X and one step of residual refinement
 /// against A itself: y₀ = fl(X·d_hi); r = d − A·y₀ formed as if in twice the working
 /// precision (Dot2 of Ogita, Rump & Oishi 2005: every product by TwoProd, the partial sums by
-/// TwoSum, the errors gathered); y = y₀ + X·r, returned as the pair TwoSum(y₀, X·r). X's
+/// TwoSum, the errors gathered); y = y₀ + X·r, returned as the unevaluated pair (y₀, X·r),
+/// not renormalised (|X·r| is about ρ·|y₀|: `renormalised` makes hi the nearest double). X's
 /// relative error ρ (about κ·u) leaves y with a relative error of about ρ² + κ·u² (Higham,
 /// "Accuracy and Stability of Numerical Algorithms", §12.1): the error of the double M⁻¹
 /// does not reach t.
@@ -69,14 +73,14 @@ RAYFORM_INLINE Vector3Pair solve_refined(const A& a, const X& x, const Vector3Pa
   }
   Eigen::Vector3d residual;
   for (int i = 0; i < 3; ++i) residual[i] = sum[i] + error[i];
-  return two_sum(y0, times(residual));
+  return {y0, times(residual)};
 }
 
 /// f(p) for p = p.hi + p.lo, by Dot2: each product as TwoProd, the hi parts summed by TwoSum,
 /// every error and the first-order terms in p.lo gathered in one double. The result is within
 /// about u·|f| + 2u²·Σ|terms| of f(p): near the surface, where f ≈ 0, an absolute error of
 /// order u² against the terms' size, which is what the Newton step needs.
-inline double evaluate(const QuadricPart& part, const Vector3Pair& p) {
+RAYFORM_INLINE double evaluate(const QuadricPart& part, const Vector3Pair& p) {
   double sum = part.c.hi, error = part.c.lo;
   for (int i = 0; i < 3; ++i) {
     const double ph = p.hi[i], pl = p.lo[i];
@@ -96,74 +100,71 @@ inline double evaluate(const QuadricPart& part, const Vector3Pair& p) {
   return sum + error;
 }
 
-inline Eigen::Vector3d gradient(const QuadricPart& part, const Eigen::Vector3d& p) {
-  return 2 * (part.q.cwiseProduct(p) + part.b.hi);
+RAYFORM_INLINE Eigen::Vector3d gradient(const QuadricPart& part, const Eigen::Vector3d& p) {
+  Eigen::Vector3d g;
+  for (int i = 0; i < 3; ++i) g[i] = 2 * (part.q[i] * p[i] + part.b.hi[i]);
+  return g;
 }
 
-inline QuadricPart face(int axis, double side, double height) {
-  QuadricPart part;
-  part.b.hi[axis] = side / 2;
-  part.c.hi = -height;
-  return part;
-}
+/// Which kind of part a fast hit lies on. The accurate mode's Newton step evaluates the
+/// sphere, the faces and caps and the cylinder's side by their own short forms, and the cone's
+/// side and a triangle's plane as a QuadricPart (general_part).
+enum class PartKind : unsigned char { sphere, face, cylinder_side, cone_side, triangle };
 
 /// The nearest fast hit of a canonical shape on an object-space ray, and the part it lies on,
-/// read off the fast hit's object normal.
+/// read off the fast hit's object normal: a face or cap is side·p_axis = height (side = ±1), a
+/// triangle is the mesh's face `face`. Small on purpose: it is built on every hit.
 struct PartHit {
   ObjectHit<double> hit;
-  QuadricPart part;
+  PartKind kind = PartKind::sphere;
+  int axis = 2;
+  double side = 1, height = 0;
+  std::size_t face = 0;
 };
 
-inline std::optional<PartHit> part_hit(const Sphere& s, const Ray& r) {
-  const auto h = s.intersect(r);
-  if (!h) return std::nullopt;
-  QuadricPart part;
-  part.q = {1, 1, 1};
-  part.c.hi = -1;
-  return PartHit{*h, part};
+inline PartHit part_of(const ObjectHit<double>& h, PartKind kind) {
+  PartHit found;
+  found.hit = h;
+  found.kind = kind;
+  return found;
 }
-inline std::optional<PartHit> part_hit(const Plane& s, const Ray& r) {
-  const auto h = s.intersect(r);
-  if (!h) return std::nullopt;
-  return PartHit{*h, face(2, 1, 0)};
+inline PartHit face_hit(const ObjectHit<double>& h, int axis, double side, double height) {
+  PartHit found = part_of(h, PartKind::face);
+  found.axis = axis;
+  found.side = side;
+  found.height = height;
+  return found;
 }
-inline std::optional<PartHit> part_hit(const Disk& s, const Ray& r) {
-  const auto h = s.intersect(r);
-  if (!h) return std::nullopt;
-  return PartHit{*h, face(2, 1, 0)};
+
+/// Σ_{i<N} p_i² − 1 for p = p.hi + p.lo, by Dot2: the operations of `evaluate` on q = 1,
+/// b = 0, c = −1, in the same order. The sphere (N = 3) and the cylinder's side (N = 2).
+template <int N>
+RAYFORM_INLINE double sum_of_squares_minus_one(const Vector3Pair& p) {
+  double sum = -1, error = 0;
+  for (int i = 0; i < N; ++i) {
+    const double ph = p.hi[i], pl = p.lo[i];
+    const DoubleDouble square = two_product(ph, ph);
+    const DoubleDouble partial = two_sum(sum, square.hi);
+    sum = partial.hi;
+    error += partial.lo + (square.lo + 2 * ph * pl);
+  }
+  return sum + error;
 }
-inline std::optional<PartHit> part_hit(const Box& s, const Ray& r) {
-  const auto h = s.intersect(r);
-  if (!h) return std::nullopt;
-  int axis = 0;
-  h->normal.cwiseAbs().maxCoeff(&axis);  // a face normal is ±e_axis exactly
-  return PartHit{*h, face(axis, h->normal[axis], 1)};
-}
-inline std::optional<PartHit> part_hit(const Cylinder& s, const Ray& r) {
-  const auto h = s.intersect(r);
-  if (!h) return std::nullopt;
-  if (h->normal.z() != 0) return PartHit{*h, face(2, h->normal.z(), 1)};  // a cap: (0, 0, ±1)
-  QuadricPart side;
-  side.q = {1, 1, 0};
-  side.c.hi = -1;
-  return PartHit{*h, side};
-}
-inline std::optional<PartHit> part_hit(const Cone& s, const Ray& r) {
-  const auto h = s.intersect(r);
-  if (!h) return std::nullopt;
-  if (h->normal == Eigen::Vector3d(0, 0, -1)) return PartHit{*h, face(2, -1, 1)};  // the base
+
+/// The cone's side x² + y² − ((1 − z)/2)² as a QuadricPart.
+RAYFORM_INLINE QuadricPart cone_side() {
   QuadricPart side;
   side.q = {1, 1, -0.25};
   side.b.hi.z() = 0.25;
   side.c.hi = -0.25;
-  return PartHit{*h, side};
+  return side;
 }
-inline std::optional<PartHit> part_hit(const Mesh& s, const Ray& r) {
-  const auto h = s.nearest_face(r);
-  if (!h) return std::nullopt;
-  const Mesh::Face& f = s.faces()[h->face];
+
+/// The plane of a mesh's face through its three vertices: the edges as exact pairs, then
+/// n = e1 × e2 and n·a by Dot2, so it passes through all three vertices to about u².
+inline QuadricPart triangle_plane(const Mesh& s, std::size_t face) {
+  const Mesh::Face& f = s.faces()[face];
   const Eigen::Vector3d& a = s.vertices()[f[0]];
-  // Edges as exact pairs, then n = e1 × e2 and n·a by Dot2.
   const Vector3Pair e1 = two_sum(s.vertices()[f[1]], -a), e2 = two_sum(s.vertices()[f[2]], -a);
   QuadricPart plane;
   double c_sum = 0, c_error = 0;
@@ -183,7 +184,99 @@ inline std::optional<PartHit> part_hit(const Mesh& s, const Ray& r) {
   }
   const DoubleDouble c = two_sum(c_sum, c_error);
   plane.c = {-c.hi, -c.lo};
-  return PartHit{h->hit, plane};
+  return plane;
+}
+
+/// The general quadric of the hits on a shape's other parts, built once per hit: the cone's
+/// side, or the plane of the mesh's face hit. The other shapes have none (an empty struct).
+struct NoGeneralPart {};
+template <class Shape>
+RAYFORM_INLINE auto general_part(const Shape& shape, const PartHit& h) {
+  if constexpr (std::is_same_v<Shape, Mesh>) {
+    return triangle_plane(shape, h.face);
+  } else if constexpr (std::is_same_v<Shape, Cone>) {
+    return cone_side();
+  } else {
+    return NoGeneralPart{};
+  }
+}
+
+/// The hit part's implicit function at p (pairs), by Dot2, within the bound of `evaluate`. A
+/// face's side·p_axis − height is one exact TwoSum (side = ±1 makes the product exact).
+template <class General>
+RAYFORM_INLINE double residual(const General& general, const PartHit& h, const Vector3Pair& p) {
+  switch (h.kind) {
+    case PartKind::sphere: return sum_of_squares_minus_one<3>(p);
+    case PartKind::cylinder_side: return sum_of_squares_minus_one<2>(p);
+    case PartKind::face: {
+      const DoubleDouble d = two_sum(h.side * p.hi[h.axis], -h.height);
+      return d.hi + (d.lo + h.side * p.lo[h.axis]);
+    }
+    case PartKind::cone_side:
+    case PartKind::triangle: break;
+  }
+  if constexpr (std::is_same_v<General, QuadricPart>) return evaluate(general, p);
+  return std::numeric_limits<double>::quiet_NaN();  // unreachable: no such part on this shape
+}
+
+/// The gradient of the hit part's implicit function at p (outward).
+template <class General>
+RAYFORM_INLINE Eigen::Vector3d part_gradient(const General& general, const PartHit& h, const Eigen::Vector3d& p) {
+  switch (h.kind) {
+    case PartKind::sphere: return {2 * p.x(), 2 * p.y(), 2 * p.z()};
+    case PartKind::cylinder_side: return {2 * p.x(), 2 * p.y(), 0};
+    case PartKind::face: {
+      Eigen::Vector3d g(0, 0, 0);
+      g[h.axis] = h.side;
+      return g;
+    }
+    case PartKind::cone_side:
+    case PartKind::triangle: break;
+  }
+  if constexpr (std::is_same_v<General, QuadricPart>) return gradient(general, p);
+  return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // unreachable
+}
+
+inline std::optional<PartHit> part_hit(const Sphere& s, const Ray& r) {
+  const auto h = s.intersect(r);
+  if (!h) return std::nullopt;
+  return part_of(*h, PartKind::sphere);
+}
+inline std::optional<PartHit> part_hit(const Plane& s, const Ray& r) {
+  const auto h = s.intersect(r);
+  if (!h) return std::nullopt;
+  return face_hit(*h, 2, 1, 0);
+}
+inline std::optional<PartHit> part_hit(const Disk& s, const Ray& r) {
+  const auto h = s.intersect(r);
+  if (!h) return std::nullopt;
+  return face_hit(*h, 2, 1, 0);
+}
+inline std::optional<PartHit> part_hit(const Box& s, const Ray& r) {
+  const auto h = s.intersect(r);
+  if (!h) return std::nullopt;
+  int axis = 0;
+  h->normal.cwiseAbs().maxCoeff(&axis);  // a face normal is ±e_axis exactly
+  return face_hit(*h, axis, h->normal[axis], 1);
+}
+inline std::optional<PartHit> part_hit(const Cylinder& s, const Ray& r) {
+  const auto h = s.intersect(r);
+  if (!h) return std::nullopt;
+  if (h->normal.z() != 0) return face_hit(*h, 2, h->normal.z(), 1);  // a cap: (0, 0, ±1)
+  return part_of(*h, PartKind::cylinder_side);
+}
+inline std::optional<PartHit> part_hit(const Cone& s, const Ray& r) {
+  const auto h = s.intersect(r);
+  if (!h) return std::nullopt;
+  if (h->normal == Eigen::Vector3d(0, 0, -1)) return face_hit(*h, 2, -1, 1);  // the base
+  return part_of(*h, PartKind::cone_side);
+}
+inline std::optional<PartHit> part_hit(const Mesh& s, const Ray& r) {
+  const auto h = s.nearest_face(r);
+  if (!h) return std::nullopt;
+  PartHit found = part_of(h->hit, PartKind::triangle);
+  found.face = h->face;
+  return found;
 }
 
 }  // namespace detail
@@ -198,71 +291,161 @@ inline ObjectRayPair object_ray_pair(const Transform& m, const Ray& ray) {
     return {offset, {ray.direction, Eigen::Vector3d::Zero()}};
   }
   const Eigen::Matrix4d& x = m.object_from_world();
-  return {detail::solve_refined(f, x, offset), detail::solve_refined(f, x, {ray.direction, Eigen::Vector3d::Zero()})};
+  return {renormalised(detail::solve_refined(f, x, offset)),
+          renormalised(detail::solve_refined(f, x, {ray.direction, Eigen::Vector3d::Zero()}))};
 }
 
-/// Object-space distance beyond which the accurate mode recentres the ray before deciding.
-/// Nearer than that the refined double ray decides as well as the fast kernel does for any
-/// origin (its relative error is u, so its absolute error is at most 1024u in object units,
-/// against the fast kernel's κ·u·|o'|), and the Newton step, which works on the pairs, does
-/// not need it: recentring would only cost time.
+/// Object-space distance beyond which the accurate mode decides on a recentred ray. Nearer
+/// than that the fast kernel's own object ray decides: its error, about κ·u·|o'| in object
+/// units, stays below 1024·κ·u, and what its decisions could gain from a better ray is
+/// confined to near-tangent cases, which are outside the mode's promise. Farther, the fast
+/// ray's error grows with |o'| and the decisions (and the fast root the Newton step starts
+/// from) lose digits, so the ray is refined and recentred first.
 inline constexpr double k_recentring_distance = 1024;
+
+namespace detail {
+
+/// The fast kernel's answer, where a refined t left (t_min, t_max). Out of line and cold.
+template <class Shape>
+[[gnu::noinline, gnu::cold]] std::optional<Hit> fast_answer(const Instance<Shape>& instance, const Ray& ray) {
+  return intersect(instance, ray);
+}
+
+/// The Newton steps and the answer, for a fast hit `found` at object point `p` (pairs) on a
+/// line of object direction `direction`, at line parameter s0 = found.hit.t measured from a
+/// point `shift` along the world ray. One Newton step on the part's implicit function, by
+/// Dot2 along the line (a second when the first moved s by more than 2^-26 of it: the fast
+/// root was then poor enough that the first step's quadratic error could still show); then
+/// t = shift + s rounded once. The normal is the part's gradient at the refined point, taken
+/// to the world by the inverse transpose (solved against Aᵀ with refinement for affine
+/// transforms). Should the refined t leave (t_min, t_max) (a hit within rounding of a bound),
+/// the fast answer is returned instead.
+template <class Shape>
+RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, const Ray& ray, const PartHit& found,
+                                              Vector3Pair p, const Vector3Pair& direction, double shift) {
+  const Transform& m = instance.world_from_object;
+  const Eigen::Vector3d& v = direction.hi;
+  const double s0 = found.hit.t;
+  const auto general = general_part(instance.shape, found);
+  const auto newton_step = [&]() RAYFORM_INLINE_LAMBDA {
+    // The reciprocal of the slope first: it does not wait for the residual's longer chain,
+    // and the product's extra rounding is u of a step of a few ulps.
+    const double reciprocal = 1 / dot3(part_gradient(general, found, p.hi), v);
+    const double delta = residual(general, found, p) * reciprocal;
+    return std::isfinite(delta) ? delta : 0.0;  // a tangent line or the cone's apex: keep s
+  };
+  double delta = newton_step();
+  double correction = delta;  // s = s0 − correction, kept unevaluated
+  if (std::abs(delta) > 0x1p-26 * std::abs(s0)) {
+    // A second step only when the first moved s by more than 2^-26 of it: the fast root was
+    // then poor enough that the first step's quadratic error could still show.
+    p = add_scaled(p, -delta, direction);
+    delta = newton_step();
+    correction += delta;
+  }
+  double t = s0 - correction;
+  if (shift != 0) {
+    const DoubleDouble sum = two_sum(shift, s0);
+    t = sum.hi + (sum.lo - correction);
+  }
+  if (!in_interval(ray, t)) return fast_answer(instance, ray);
+
+  // The point moved by the last step in doubles: its error, about u·|p|, is what the normal
+  // needs (the pairs were for the residual).
+  Eigen::Vector3d object_point;
+  for (int i = 0; i < 3; ++i) object_point[i] = (p.hi[i] - delta * v[i]) + p.lo[i];
+  Eigen::Vector3d g = part_gradient(general, found, object_point);
+  if (found.kind == PartKind::cone_side && g.isZero(0.0)) g = found.hit.normal;  // the cone's apex: the kernel's normal
+  Eigen::Vector3d n;
+  switch (m.kind()) {
+    case TransformKind::identity:
+    case TransformKind::translation:
+      if (found.kind == PartKind::face) return Hit{t, at(ray, t), g, object_point};  // ±e_axis: unit
+      if (found.kind == PartKind::sphere) {
+        // The refined point of the unit sphere is its unit normal already when the computed
+        // |p|² (within 3u of |p|²) is within 2u of 1: then ||p| − 1| ≤ 2.5u, as close as
+        // n/|n| rounded comes, and the square root and division are saved.
+        const double squared = dot3(object_point, object_point);
+        if (std::abs(squared - 1) <= 0x1p-52) return Hit{t, at(ray, t), object_point, object_point};
+      }
+      n = g;
+      break;
+    case TransformKind::rigid:
+    case TransformKind::similarity:
+      n = apply_linear(m.world_from_object(), g);  // as normal_to_world: s·Q points along Q/s
+      break;
+    case TransformKind::affine: {
+      // n ∝ A⁻ᵀ·g, solved with the kernel's Xᵀ and refined against Aᵀ.
+      const Vector3Pair refined = solve_refined(m.world_from_object().transpose(), m.object_from_world().transpose(),
+                                                {g, Eigen::Vector3d::Zero()});
+      for (int i = 0; i < 3; ++i) n[i] = refined.hi[i] + refined.lo[i];
+      break;
+    }
+  }
+  return Hit{t, at(ray, t), unit_vector(n), object_point};
+}
+
+/// The accurate mode for an object-space origin farther than k_recentring_distance (or NaN):
+/// the object ray as pairs, refined against M, recentred to its closest approach to the
+/// object's centre (as Mitsuba 3 does for spheres), decided there by the fast kernel, then
+/// refined_hit. Out of line: the benign rays never come here.
+template <class Shape>
+[[gnu::noinline]] std::optional<Hit> intersect_accurate_far(const Instance<Shape>& instance, const Ray& ray) {
+  const ObjectRayPair r = object_ray_pair(instance.world_from_object, ray);
+  const Eigen::Vector3d& v = r.direction.hi;
+  double shift = -r.origin.hi.dot(v) / v.dot(v);
+  if (!std::isfinite(shift)) shift = 0;
+  const Vector3Pair origin = shift == 0 ? r.origin : renormalised(add_scaled(r.origin, shift, r.direction));
+  const Ray local{origin.hi, v, ray.t_min - shift, ray.t_max - shift};
+  const std::optional<PartHit> found = part_hit(instance.shape, local);
+  if (!found) return std::nullopt;
+  return refined_hit(instance, ray, *found, add_scaled(origin, found->hit.t, r.direction), r.direction, shift);
+}
+
+/// The object point A⁻¹·((o − c) + t·d) of the world ray's point at t, as pairs: o − c exactly
+/// (TwoSum), t·d added by add_scaled (about u² of the terms' size), then solved against M's
+/// linear part with residual refinement (none needed for identity and translation). Near the
+/// object the world point is of the object's size, so the solve's error is too, however far
+/// the ray's origin.
+RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray, double t) {
+  if (m.kind() == TransformKind::identity) return add_scaled(ray.origin, t, ray.direction);
+  const Eigen::Matrix4d& f = m.world_from_object();
+  const Vector3Pair offset = two_sum(ray.origin, Eigen::Vector3d(-f(0, 3), -f(1, 3), -f(2, 3)));
+  const Vector3Pair world = add_scaled(offset, t, ray.direction);
+  if (m.kind() == TransformKind::translation) return world;
+  return solve_refined(f, m.object_from_world(), world);
+}
+
+}  // namespace detail
 
 /// Accurate mode, world space: the closest hit with t within about one ulp of the exact t and
 /// the normal from the refined point, on well-conditioned cases (not near tangency, not
-/// starting on the surface). Hit/miss and the surface part are the fast kernel's, decided on
-/// the refined object-space ray, recentred to its closest approach to the object's centre
-/// when the origin is more than k_recentring_distance object units away (so far origins keep
-/// the digits the decisions need, as Mitsuba 3 does for spheres). Then a Newton step on the part's implicit function,
-/// evaluated by Dot2 along the line kept as pairs (a second when the first moved t by more
-/// than 2^-26 of it), and t = shift + s rounded once. The normal goes to the world by the
-/// inverse transpose refined against M. Should the refined t leave (t_min, t_max) (a hit
-/// within rounding of a bound), the fast answer is returned instead.
+/// starting on the surface). Hit/miss and the surface part are the fast kernel's decisions on
+/// its own object ray when the object-space origin is within k_recentring_distance (so a miss
+/// costs what the fast kernel's does), else on the refined ray recentred to its closest
+/// approach (intersect_accurate_far). A fast hit at t₀ is then corrected by Newton steps on
+/// the exact line: the world point at t₀ is taken to object space as pairs with one refined
+/// solve against M itself (so the error of the double M⁻¹ does not reach t), the part's
+/// implicit function is evaluated there by Dot2 and divided by its slope along the fast
+/// kernel's object direction (whose relative error κ·u only scales the step, which is itself
+/// a few ulps of t). See detail::refined_hit.
 template <class Shape>
 std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray& ray) {
   const Transform& m = instance.world_from_object;
-  const ObjectRayPair r = object_ray_pair(m, ray);
-  const Eigen::Vector3d& v = r.direction.hi;
-  double shift = 0;
-  if (r.origin.hi.squaredNorm() > k_recentring_distance * k_recentring_distance) {
-    shift = -r.origin.hi.dot(v) / v.dot(v);
-    if (!std::isfinite(shift)) shift = 0;
+  const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
+  if (!(r.origin.squaredNorm() <= k_recentring_distance * k_recentring_distance)) {
+    return detail::intersect_accurate_far(instance, ray);
   }
-  const Vector3Pair origin = shift == 0 ? r.origin : renormalised(add_scaled(r.origin, shift, r.direction));
-  const Ray local{origin.hi, v, ray.t_min - shift, ray.t_max - shift};
-  const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, local);
+  const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, r);
   if (!found) return std::nullopt;
-
-  const double s0 = found->hit.t;
-  Vector3Pair p = add_scaled(origin, s0, r.direction);
-  double correction = 0;  // s = s0 − correction, kept unevaluated
-  for (int step = 0; step < 2; ++step) {
-    const double slope = detail::gradient(found->part, p.hi).dot(v);
-    const double delta = detail::evaluate(found->part, p) / slope;
-    if (!std::isfinite(delta)) break;  // a tangent line or the cone's apex: keep s
-    correction += delta;
-    p = add_scaled(p, -delta, r.direction);
-    // A second step only when the first moved s by more than 2^-26 of it: the fast root was
-    // then poor enough that the first step's quadratic error could still show.
-    if (!(std::abs(delta) > 0x1p-26 * std::abs(s0))) break;
+  if (m.kind() == TransformKind::identity && found->kind == detail::PartKind::face && found->height == 0) {
+    // The plane's and the disk's t under the identity: (0 − o_z)/v_z of the world ray itself,
+    // one correctly rounded division of exact numbers, so already the double nearest the exact
+    // t (a Newton step would return it unchanged).
+    return Hit{found->hit.t, at(ray, found->hit.t), found->hit.normal, found->hit.point};
   }
-  const DoubleDouble sum = two_sum(shift, s0);
-  const double t = sum.hi + (sum.lo - correction);
-  if (!in_interval(ray, t)) return intersect(instance, ray);
-
-  const Eigen::Vector3d object_point = p.hi + p.lo;
-  Eigen::Vector3d g = detail::gradient(found->part, object_point);
-  if (g.isZero(0.0)) g = found->hit.normal;  // the cone's apex: the kernel's defined normal
-  Eigen::Vector3d normal;
-  if (m.kind() == TransformKind::affine) {
-    // n ∝ A⁻ᵀ·g, solved with the kernel's Xᵀ and refined against Aᵀ.
-    const Vector3Pair n = detail::solve_refined(m.world_from_object().transpose(), m.object_from_world().transpose(),
-                                                {g, Eigen::Vector3d::Zero()});
-    normal = unit_vector(n.hi + n.lo);
-  } else {
-    normal = normal_to_world(m, g);
-  }
-  return Hit{t, at(ray, t), normal, object_point};
+  return detail::refined_hit(instance, ray, *found, detail::object_point_pair(m, ray, found->hit.t),
+                             {r.direction, Eigen::Vector3d::Zero()}, 0);
 }
 
 }  // namespace rayform

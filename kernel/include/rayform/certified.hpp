@@ -88,11 +88,15 @@ struct ObjectRayRadii {
   double origin = 0, direction = 0;
 };
 RAYFORM_INLINE ObjectRayRadii radii(const Ray& world_ray, const ObjectRayBound& bound) {
-  const auto radius = [](double scale, double norm, double offset) {
-    return scale == 0 && offset == 0 ? 0.0 : widen(scale * norm + offset);
-  };
-  return {radius(bound.origin_scale, world_ray.origin.cwiseAbs().maxCoeff(), bound.origin_offset),
-          radius(bound.direction_scale, world_ray.direction.cwiseAbs().maxCoeff(), 0)};
+  // The norms only where a scale needs them (an identity's bound is all zeros: measured 1 ns
+  // of a 13 ns certified sphere query when they were taken anyway).
+  const auto norm = [](const Eigen::Vector3d& x) { return x.cwiseAbs().maxCoeff(); };
+  ObjectRayRadii r;
+  if (bound.origin_scale != 0 || bound.origin_offset != 0) {
+    r.origin = widen(bound.origin_scale * norm(world_ray.origin) + bound.origin_offset);
+  }
+  if (bound.direction_scale != 0) r.direction = widen(bound.direction_scale * norm(world_ray.direction));
+  return r;
 }
 
 /// The ball ray: the fast kernel's object ray as midpoints, the bound as radii.

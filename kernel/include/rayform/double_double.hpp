@@ -77,6 +77,30 @@ RAYFORM_INLINE Vector3Pair add_scaled(const Vector3Pair& x, double k, const Vect
   return r;
 }
 
+/// x + k·y for a pair x and doubles k, y: the same operations without y's zero lo part.
+RAYFORM_INLINE Vector3Pair add_scaled(const Vector3Pair& x, double k, const Eigen::Vector3d& y) {
+  Vector3Pair r;
+  for (int i = 0; i < 3; ++i) {
+    const DoubleDouble p = two_product(k, y[i]);
+    const DoubleDouble s = two_sum(x.hi[i], p.hi);
+    r.hi[i] = s.hi;
+    r.lo[i] = s.lo + (p.lo + x.lo[i]);
+  }
+  return r;
+}
+
+/// x + k·y for doubles x, k, y: exact up to the rounding of the two error terms' sum.
+RAYFORM_INLINE Vector3Pair add_scaled(const Eigen::Vector3d& x, double k, const Eigen::Vector3d& y) {
+  Vector3Pair r;
+  for (int i = 0; i < 3; ++i) {
+    const DoubleDouble p = two_product(k, y[i]);
+    const DoubleDouble s = two_sum(x[i], p.hi);
+    r.hi[i] = s.hi;
+    r.lo[i] = s.lo + p.lo;
+  }
+  return r;
+}
+
 /// The same pair with hi the double nearest hi + lo (TwoSum of the two).
 RAYFORM_INLINE Vector3Pair renormalised(const Vector3Pair& x) { return two_sum(x.hi, x.lo); }
 
