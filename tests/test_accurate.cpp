@@ -15,6 +15,26 @@ using namespace rayform;
 
 namespace {
 
+/// The accurate answer to `c` against the exact reference: the same hit/miss, t within one ulp
+/// (faithful), a unit normal (|‖n‖ − 1| ≤ 4u: normalising rounds three squares, a sum, a root
+/// and a division; the sphere's unnormalised shortcut is within 2.5u of 1 and the test's own
+/// norm adds about 1.5u; an axis normal is exact), and the normal within normal_angle_bound
+/// for an object point off by gamma(8)·(|p| + 1): the refined line's point is within about
+/// u·(|p| + 1), and gamma(8) covers it with the rounding of the gradient. Whether it hit.
+bool require_faithful(const cases::Evaluator& accurate, const cases::Case& c) {
+  const auto exact = cases::exact_answer(c);
+  const auto hit = accurate(c);
+  REQUIRE(hit.has_value() == exact.hit.has_value());
+  if (!hit) return false;
+  CAPTURE(hit->t, exact.hit->rounded.t);
+  REQUIRE(ulp_distance(hit->t, exact.hit->rounded.t) <= 1);
+  REQUIRE(std::abs(hit->normal.norm() - 1) <= 4 * unit_roundoff<double>);
+  const double point_error = gamma(8) * (hit->object_point.norm() + 1);
+  REQUIRE(*cases::compare(hit, exact).normal_radians <=
+          testing::normal_angle_bound(c.transform, *hit, c.shape, point_error));
+  return true;
+}
+
 }  // namespace
 
 TEST_CASE("Accurate, faithful t and near-exact normals on every primitive's well-conditioned families",
@@ -33,20 +53,9 @@ TEST_CASE("Accurate, faithful t and near-exact normals on every primitive's well
         const cases::Case& c = suite[i];
         CAPTURE(family, shape, seed, i, c.transform.world_from_object(), c.ray.origin.transpose(),
                 c.ray.direction.transpose());
-        const auto exact = cases::exact_answer(c);
-        const auto hit = accurate(c);
-        REQUIRE(hit.has_value() == exact.hit.has_value());
-        if (!hit) continue;
-        ++hits;
-        CAPTURE(hit->t, exact.hit->rounded.t);
-        REQUIRE(ulp_distance(hit->t, exact.hit->rounded.t) <= 1);
-        const cases::Comparison comparison = cases::compare(hit, exact);
-        // The accurate object point comes from the refined line within about u·(|p| + 1):
-        // gamma(8)·(|p| + 1) covers it with the rounding of the gradient.
-        const double point_error = gamma(8) * (hit->object_point.norm() + 1);
-        REQUIRE(*comparison.normal_radians <= testing::normal_angle_bound(c.transform, *hit, c.shape, point_error));
+        hits += require_faithful(accurate, c);
       }
-      CHECK(hits >= 100);  // every family aims at least half its rays inside
+      CHECK(hits >= 100);  // coverage only: every family aims at least half its rays inside
     }
   }
 }
@@ -66,21 +75,9 @@ TEST_CASE("Accurate, identity and translation transforms: the shortcuts stay fai
         const Eigen::Vector3d offset = m.world_from_object().topRightCorner<3, 1>();
         const cases::Case c{benign.id, benign.shape, m, Ray{object_ray.origin + offset, object_ray.direction}};
         CAPTURE(shape, c.id.dump(), to_string(m.kind()), c.ray.origin.transpose(), c.ray.direction.transpose());
-        const auto exact = cases::exact_answer(c);
-        const auto hit = accurate(c);
-        REQUIRE(hit.has_value() == exact.hit.has_value());
-        if (!hit) continue;
-        ++hits;
-        CAPTURE(hit->t, exact.hit->rounded.t);
-        REQUIRE(ulp_distance(hit->t, exact.hit->rounded.t) <= 1);
-        // Three squares, a sum, a root and a division when normalised; within 2.5u of 1 by
-        // the test that skips it for the sphere; exact for an axis normal.
-        REQUIRE(std::abs(hit->normal.norm() - 1) <= 4 * unit_roundoff<double>);
-        const double point_error = gamma(8) * (hit->object_point.norm() + 1);
-        REQUIRE(*cases::compare(hit, exact).normal_radians <=
-                testing::normal_angle_bound(c.transform, *hit, c.shape, point_error));
+        hits += require_faithful(accurate, c);
       }
     }
-    CHECK(hits >= 200);  // about half of the 2 × 200 rays hit
+    CHECK(hits >= 200);  // coverage only: about half of the 2 × 200 rays hit
   }
 }

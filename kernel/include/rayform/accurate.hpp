@@ -356,33 +356,21 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   for (int i = 0; i < 3; ++i) object_point[i] = (p.hi[i] - delta * v[i]) + p.lo[i];
   Eigen::Vector3d g = part_gradient(general, found, object_point);
   if (found.kind == PartKind::cone_side && g.isZero(0.0)) g = found.hit.normal;  // the cone's apex: the kernel's normal
-  Eigen::Vector3d n;
-  switch (m.kind()) {
-    case TransformKind::identity:
-    case TransformKind::translation:
-      if (found.kind == PartKind::face) return Hit{t, at(ray, t), g, object_point};  // ±e_axis: unit
-      if (found.kind == PartKind::sphere) {
-        // The refined point of the unit sphere is its unit normal already when the computed
-        // |p|² (within 3u of |p|²) is within 2u of 1: then ||p| − 1| ≤ 2.5u, as close as
-        // n/|n| rounded comes, and the square root and division are saved.
-        const double squared = dot3(object_point, object_point);
-        if (std::abs(squared - 1) <= 0x1p-52) return Hit{t, at(ray, t), object_point, object_point};
-      }
-      n = g;
-      break;
-    case TransformKind::rigid:
-    case TransformKind::similarity:
-      n = apply_linear(m.world_from_object(), g);  // as normal_to_world: s·Q points along Q/s
-      break;
-    case TransformKind::affine: {
-      // n ∝ A⁻ᵀ·g, solved with the kernel's Xᵀ and refined against Aᵀ.
-      const Vector3Pair refined = solve_refined(m.world_from_object().transpose(), m.object_from_world().transpose(),
-                                                {g, Eigen::Vector3d::Zero()});
-      for (int i = 0; i < 3; ++i) n[i] = refined.hi[i] + refined.lo[i];
-      break;
+  if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
+    if (found.kind == PartKind::face) return Hit{t, at(ray, t), g, object_point};  // ±e_axis: unit
+    if (found.kind == PartKind::sphere) {
+      // The refined point of the unit sphere is its unit normal already when the computed
+      // |p|² (within 3u of |p|²) is within 2u of 1: then ||p| − 1| ≤ 2.5u, as close as
+      // n/|n| rounded comes, and the square root and division are saved.
+      const double squared = dot3(object_point, object_point);
+      if (std::abs(squared - 1) <= 0x1p-52) return Hit{t, at(ray, t), object_point, object_point};
     }
   }
-  return Hit{t, at(ray, t), unit_vector(n), object_point};
+  if (m.kind() != TransformKind::affine) return Hit{t, at(ray, t), normal_to_world_inline(m, g), object_point};
+  // n ∝ A⁻ᵀ·g, solved with the kernel's Xᵀ and refined against Aᵀ.
+  const Vector3Pair n = solve_refined(m.world_from_object().transpose(), m.object_from_world().transpose(),
+                                      {g, Eigen::Vector3d::Zero()});
+  return Hit{t, at(ray, t), unit_vector(n.hi + n.lo), object_point};
 }
 
 /// The accurate mode for an object-space origin farther than k_recentring_distance (or NaN):

@@ -85,10 +85,12 @@ RAYFORM_INLINE Eigen::Vector3d unit_vector(const Eigen::Vector3d& n) {
   return detail::unit_vector_rescaled(n);
 }
 
-/// An object-space normal taken to world space and normalised. The general rule is the inverse
-/// transpose (M⁻¹)ᵀ·n; when M's linear part is s·Q with Q orthogonal, (M⁻¹)ᵀ = Q/s points the
-/// same way as M = s·Q, so M's own linear part serves and no transpose is read.
-inline Eigen::Vector3d normal_to_world(const Transform& transform, const Eigen::Vector3d& normal) {
+namespace detail {
+/// normal_to_world's computation, forced inline: the accurate mode's hit path uses it (out of
+/// line there it cost 29.0 → 30.9 ns per rigid sphere query in a scratch loop). The fast
+/// kernel keeps the call: forcing it inline there made the planes' and the textbook
+/// baseline's loops slower (GCC's inlining budget moves).
+RAYFORM_INLINE Eigen::Vector3d normal_to_world_inline(const Transform& transform, const Eigen::Vector3d& normal) {
   switch (transform.kind()) {
     case TransformKind::identity:
     case TransformKind::translation:
@@ -100,6 +102,14 @@ inline Eigen::Vector3d normal_to_world(const Transform& transform, const Eigen::
       break;
   }
   return unit_vector(apply_linear_transposed(transform.object_from_world(), normal));
+}
+}  // namespace detail
+
+/// An object-space normal taken to world space and normalised. The general rule is the inverse
+/// transpose (M⁻¹)ᵀ·n; when M's linear part is s·Q with Q orthogonal, (M⁻¹)ᵀ = Q/s points the
+/// same way as M = s·Q, so M's own linear part serves and no transpose is read.
+inline Eigen::Vector3d normal_to_world(const Transform& transform, const Eigen::Vector3d& normal) {
+  return detail::normal_to_world_inline(transform, normal);
 }
 
 /// The fast and accurate modes' range, in object space: every component of the object-space
