@@ -75,14 +75,17 @@ RAYFORM_INLINE Placement place(double t, double e, const Ray& r) {
 /// bound on how far each quantity is from its value on the exact object ray (o*, v*), where
 /// |õ_i − o*_i| ≤ ro and |ṽ_i − v*_i| ≤ rv for every i. Derived in docs/accuracy.md ("the
 /// sphere's static filter"); in short, with n_o = ‖õ‖₁ ≥ |õ|, n_v = ‖ṽ‖₁, d_o = 2·ro ≥ |δo|,
-/// d_v = 2·rv and u = 2^-53:
+/// d_v = 2·rv and u = 2^-53 for the input parts (zero when ro = rv = 0, and then not
+/// computed), and the kernel's own ã = fl(ṽ·ṽ), õõ = fl(õ·õ) for the roundings:
 /// - a = ṽ·ṽ:           E_a = (2n_v + d_v)·d_v + 4u·ã
-/// - b = −õ·ṽ:          E_b = d_o·n_v + (n_o + d_o)·d_v + 4u·n_o·n_v
-/// - c = õ·õ − 1:       E_c = (2n_o + d_o)·d_o + 5u·(n_o² + 1)
-/// - D = a − |õ × ṽ|²:  E_D = (2n_v + d_v)·d_v + (2n_o·n_v + Δw)·Δw + 9u·(n_v² + (n_o·n_v)²),
+/// - b = −õ·ṽ:          E_b = d_o·n_v + (n_o + d_o)·d_v + 4u·Σ|õ_i·ṽ_i|
+/// - c = õ·õ − 1:       E_c = (2n_o + d_o)·d_o + 5u·(õõ + 1)
+/// - D = a − |õ × ṽ|²:  E_D = (2n_v + d_v)·d_v + (2n_o·n_v + Δw)·Δw + 9u·ã·(1 + 2õõ),
 ///   Δw = d_o·n_v + n_o·d_v + d_o·d_v ≥ |õ × ṽ − o* × v*|; the rounding part is gamma(8) of
 ///   the expression in absolute values (a cross component carries gamma(2), its square
-///   gamma(5), the sum of squares gamma(7), the final subtraction one more)
+///   gamma(5), the sum of squares gamma(7), the final subtraction one more), which is
+///   Σṽ_i² + Σ(|õ_j·ṽ_k| + |õ_k·ṽ_j|)² ≤ |ṽ|² + 2·|õ|²·|ṽ|² ((x + y)² ≤ 2x² + 2y², and the
+///   six products õ_j²·ṽ_k², j ≠ k, are terms of |õ|²·|ṽ|²)
 /// - s = √D:            E_s = E_D·(1 + u)/s̃ + 2u·s̃   (|√D̃ − √D*| ≤ E_D/√D̃)
 /// - q = b ± s:         E_q = E_b + E_s + 2u·|q̃|   (± is the sign the kernel chose, not b*'s)
 /// - t = x/y (c/q, q/a): E = (E_x + |t̃|·E_y)/(|ỹ| − E_y) + 2u·|t̃|, with |ỹ| ≥ 2E_y so
@@ -101,33 +104,34 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
   StaticFilter out;
   // The fast kernel's doubles, by its own expressions (unit_sphere_nearest_root).
   const double discriminant = unit_sphere_discriminant(o, v);
-  const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(o.z());
-  const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z());
-  const double d_o = 2 * ro, d_v = 2 * rv;
-  const double n_ov = n_o * n_v;
+  const double a = dot3(v, v);
+  const double oo = dot3(o, o);
   // The input parts (zero for identity and exact translations, whose object ray is exact).
   double input_a = 0, input_b = 0, input_c = 0, input_d = 0;
-  if (d_o != 0 || d_v != 0) {
+  if (ro != 0 || rv != 0) {
+    const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(o.z());
+    const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z());
+    const double d_o = 2 * ro, d_v = 2 * rv;
     const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
     input_a = (2 * n_v + d_v) * d_v;
     input_b = d_o * n_v + (n_o + d_o) * d_v;
     input_c = (2 * n_o + d_o) * d_o;
-    input_d = input_a + (2 * n_ov + dw) * dw;
+    input_d = input_a + (2 * n_o * n_v + dw) * dw;
   }
-  const double e_d = safety * (input_d + 9 * u * (n_v * n_v + n_ov * n_ov) + tiny);
+  const double e_d = safety * (input_d + 9 * u * a * (1 + 2 * oo) + tiny);
   if (discriminant < -e_d) {
     out.outcome = Outcome::miss;  // no real root: the exact line misses the sphere
     return out;
   }
   if (!(discriminant > e_d)) return out;  // tangency (or NaN): undecided
-  const double a = dot3(v, v);
   const double b = -dot3(o, v);
-  const double c = dot3(o, o) - 1.0;
+  const double c = oo - 1.0;
   const double s = std::sqrt(discriminant);
+  const double ov = std::abs(o.x() * v.x()) + std::abs(o.y() * v.y()) + std::abs(o.z() * v.z());
   const double q = b + std::copysign(s, b);
   const double e_a = safety * (input_a + 4 * u * a + tiny);
-  const double e_b = safety * (input_b + 4 * u * n_ov + tiny);
-  const double e_c = safety * (input_c + 5 * u * (n_o * n_o + 1) + tiny);
+  const double e_b = safety * (input_b + 4 * u * ov + tiny);
+  const double e_c = safety * (input_c + 5 * u * (oo + 1) + tiny);
   const double e_s = safety * (e_d * (1 + u) * reciprocal_bound(s) + 2 * u * s + tiny);
   const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
   if (!(std::abs(q) >= 2 * e_q) || !(a >= 2 * e_a)) return out;
