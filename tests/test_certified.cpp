@@ -20,12 +20,12 @@ struct FilterCounts {
   long decided = 0, hits = 0, misses = 0, benign = 0, benign_decided = 0;
 };
 
-/// Runs a static filter alone (`filter(object_ray, r_o, r_v)`) on `count` cases of every
+/// Runs a shape's static filter alone (`detail::static_filter`) on `count` cases of every
 /// family of `Shape` and requires what it decides to be right: hit/miss as the reference's,
 /// the enclosure [t − E, t + E] around the exact t, and a decided hit the fast kernel's own
 /// (t and object point). Returns the counts, for each test's coverage checks.
-template <class Shape, class Filter>
-FilterCounts check_static_filter(Filter filter, std::size_t count, std::uint64_t seed) {
+template <class Shape>
+FilterCounts check_static_filter(std::size_t count, std::uint64_t seed) {
   FilterCounts n;
   for (const std::string& family : cases::suite_names()) {
     for (const cases::Case& c : cases::suite_cases(family, Shape::name, count, seed)) {
@@ -34,7 +34,8 @@ FilterCounts check_static_filter(Filter filter, std::size_t count, std::uint64_t
       if (!bound.valid) continue;
       const Ray object_ray = to_object_space(m, c.ray);
       const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
-      const detail::StaticFilter f = filter(object_ray, r.origin, r.direction);
+      const Shape& shape = std::get<Shape>(c.shape);
+      const detail::StaticFilter f = detail::static_filter(shape, object_ray, r.origin, r.direction);
       if (family == "benign") ++n.benign;
       if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
       ++n.decided;
@@ -49,10 +50,11 @@ FilterCounts check_static_filter(Filter filter, std::size_t count, std::uint64_t
       ++n.hits;
       REQUIRE(f.t - f.error <= exact.hit->t_floor);
       REQUIRE(f.t + f.error >= exact.hit->t_ceil);
-      const std::optional<Hit> fast = intersect(Instance{Shape{}, m}, c.ray);
+      const std::optional<Hit> fast = intersect(Instance{shape, m}, c.ray);
       REQUIRE(fast.has_value());
       REQUIRE(fast->t == f.t);
       REQUIRE(fast->object_point == f.point);
+      REQUIRE(fast->normal == normal_to_world(m, f.normal));  // the same part (the mesh: face)
     }
   }
   return n;
@@ -160,7 +162,7 @@ TEST_CASE("Certified, the sphere's static filter: its decisions are the referenc
           "[certified][reference]") {
   // Whatever it decides must be right, and it must decide nearly every benign case (else the
   // ball filter does the work and the mode is slow). The counts only check coverage.
-  const FilterCounts n = check_static_filter<Sphere>(detail::sphere_static_filter, 1500, 20261224);
+  const FilterCounts n = check_static_filter<Sphere>(1500, 20261224);
   CHECK(n.decided > 6000);
   CHECK(n.benign_decided >= n.benign - 1);
 }
@@ -184,8 +186,8 @@ TEST_CASE("Certified, reciprocal_bound is an upper bound on 1/|x| within a facto
 
 TEST_CASE("Certified, the plane's and the disk's static filter: right decisions, enclosures that hold",
           "[certified][reference]") {
-  for (const FilterCounts& n : {check_static_filter<Plane>(detail::planar_static_filter<false>, 1000, 20261226),
-                                check_static_filter<Disk>(detail::planar_static_filter<true>, 1000, 20261226)}) {
+  for (const FilterCounts& n : {check_static_filter<Plane>(1000, 20261226),
+                                check_static_filter<Disk>(1000, 20261226)}) {
     CHECK(n.decided > 4000);
     CHECK(n.benign_decided >= n.benign - 1);
   }
@@ -195,12 +197,22 @@ TEST_CASE("Certified, the box's, cylinder's and cone's static filters: right dec
           "[certified][reference]") {
   // The counts only check coverage (decided on 8 families x 1000 cases: box 5627, cylinder
   // 5210, cone 5473 when written): both outcomes reached, every benign case decided.
-  for (const FilterCounts& n : {check_static_filter<Box>(detail::box_static_filter, 1000, 20261212),
-                                check_static_filter<Cylinder>(detail::cylinder_static_filter, 1000, 20261212),
-                                check_static_filter<Cone>(detail::cone_static_filter, 1000, 20261212)}) {
+  for (const FilterCounts& n : {check_static_filter<Box>(1000, 20261212),
+                                check_static_filter<Cylinder>(1000, 20261212),
+                                check_static_filter<Cone>(1000, 20261212)}) {
     CHECK(n.decided > 5000);
     CHECK(n.hits > 1000);
     CHECK(n.misses > 1000);
     CHECK(n.benign_decided >= n.benign - 1);
   }
+}
+
+TEST_CASE("Certified, the mesh's static filter: right decisions, enclosures that hold, the fast kernel's face",
+          "[certified][reference]") {
+  // The counts only check coverage: both outcomes reached, every benign case decided.
+  const FilterCounts n = check_static_filter<Mesh>(1000, 20261213);
+  CHECK(n.decided > 5000);
+  CHECK(n.hits > 1000);
+  CHECK(n.misses > 1000);
+  CHECK(n.benign_decided >= n.benign - 1);
 }

@@ -82,3 +82,9 @@ TEST_CASE("Mesh, bad meshes are refused with the face or vertex named", "[mesh]"
   CHECK_THROWS_WITH(Mesh({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}, {{0, 1, 2}}), Contains("zero area"));
   CHECK_THROWS_WITH(Mesh({{0, 0, 0}, {1, 0, 0}, {0, NAN, 0}}, {{0, 1, 2}}), Contains("vertex 2 is not finite"));
 }
+
+TEST_CASE("Mesh, extent: the largest vertex coordinate in magnitude, unused vertices included", "[mesh]") {
+  CHECK(quad().extent() == 1);
+  const Mesh mesh({{0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {-3, 0.5, 0}}, {{0, 1, 2}});
+  CHECK(mesh.extent() == 3);  // the certified mode's bounds need every vertex covered
+}

@@ -199,14 +199,8 @@ template <class Shape>
 }  // namespace detail
 
 namespace detail {
-/// Every primitive but the mesh has a static filter (static_filter.hpp).
-template <class Shape>
-inline constexpr bool k_has_static_filter = std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Plane> ||
-                                            std::is_same_v<Shape, Disk> || std::is_same_v<Shape, Box> ||
-                                            std::is_same_v<Shape, Cylinder> || std::is_same_v<Shape, Cone>;
-
-/// The balls and, when they cannot decide, the rationals. Out of line: for the shapes with a
-/// static filter it runs only on the rays the filter leaves.
+/// The balls and, when they cannot decide, the rationals. Out of line: it runs only on the
+/// rays the static filter leaves.
 template <class Shape>
 [[gnu::noinline]] CertifiedAnswer certified_by_balls(const CertifiedInstance<Shape>& prepared, const Ray& ray) {
   const Transform& m = prepared.instance.world_from_object;
@@ -227,7 +221,7 @@ template <class Shape>
 }
 }  // namespace detail
 
-/// Certified mode, world space. First, for every primitive but the mesh, a static filter
+/// Certified mode, world space. First, for every primitive, a static filter
 /// (static_filter.hpp): the fast kernel's doubles and a derived bound on each quantity a
 /// decision needs; when it decides, the answer is the fast kernel's hit with that bound as
 /// the enclosure. Otherwise the fast kernel's own computation is run on balls: the
@@ -241,33 +235,21 @@ template <class Shape>
 /// doubles and reports the correctly rounded t.
 template <class Shape>
 RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape>& prepared, const Ray& ray) {
-  if constexpr (detail::k_has_static_filter<Shape>) {
-    // First the static filter: the fast kernel's doubles and a bound; balls only when it
-    // cannot decide. Inline, like the fast kernel's query, since most rays end here.
-    const Transform& m = prepared.instance.world_from_object;
-    if (prepared.bound.valid) {
-      const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
-      const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound);
-      detail::StaticFilter f;
-      if constexpr (std::is_same_v<Shape, Sphere>) {
-        f = detail::sphere_static_filter(object_ray, radii.origin, radii.direction);
-      } else if constexpr (std::is_same_v<Shape, Box>) {
-        f = detail::box_static_filter(object_ray, radii.origin, radii.direction);
-      } else if constexpr (std::is_same_v<Shape, Cylinder>) {
-        f = detail::cylinder_static_filter(object_ray, radii.origin, radii.direction);
-      } else if constexpr (std::is_same_v<Shape, Cone>) {
-        f = detail::cone_static_filter(object_ray, radii.origin, radii.direction);
-      } else {
-        f = detail::planar_static_filter<std::is_same_v<Shape, Disk>>(object_ray, radii.origin, radii.direction);
-      }
-      CertifiedAnswer answer;
-      if (f.outcome == detail::StaticFilter::Outcome::miss) return answer;
-      if (f.outcome == detail::StaticFilter::Outcome::hit) {
-        answer.t_lo = detail::down(f.t - f.error);
-        answer.t_hi = detail::up(f.t + f.error);
-        answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, f.normal), f.point};
-        return answer;
-      }
+  // First the static filter: the fast kernel's doubles and a bound; balls only when it
+  // cannot decide. Inline, like the fast kernel's query, since most rays end here.
+  const Transform& m = prepared.instance.world_from_object;
+  if (prepared.bound.valid) {
+    const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
+    const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound);
+    const detail::StaticFilter f =
+        detail::static_filter(prepared.instance.shape, object_ray, radii.origin, radii.direction);
+    CertifiedAnswer answer;
+    if (f.outcome == detail::StaticFilter::Outcome::miss) return answer;
+    if (f.outcome == detail::StaticFilter::Outcome::hit) {
+      answer.t_lo = detail::down(f.t - f.error);
+      answer.t_hi = detail::up(f.t + f.error);
+      answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, f.normal), f.point};
+      return answer;
     }
   }
   return detail::certified_by_balls(prepared, ray);

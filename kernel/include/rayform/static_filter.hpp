@@ -17,6 +17,7 @@
 #include "rayform/shapes/cone.hpp"
 #include "rayform/shapes/cylinder.hpp"
 #include "rayform/shapes/disk.hpp"
+#include "rayform/shapes/mesh.hpp"
 #include "rayform/shapes/plane.hpp"
 #include "rayform/shapes/sphere.hpp"
 
@@ -488,6 +489,118 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
   if (!cap_filter(r, ro, rv, -1.0, out, have)) return out;
   out.outcome = have ? Outcome::hit : Outcome::miss;
   return out;
+}
+
+/// The mesh's static filter, on the fast kernel's own arithmetic (Mesh::nearest_face: the
+/// watertight test on every face, the nearest crossing in (t_min, t_max) kept). Its bounds are
+/// per ray, not per face: with P ≥ |ã_i − õ_i| for every vertex ã (the mesh's extent plus
+/// ‖õ‖∞), the forward axis k of ṽ and |ṽ_k| ≥ 2r_v (so the exact v*_k is non-zero with ṽ_k's
+/// sign, and the exact test with the same axes is the exact answer), derived in docs/accuracy.md
+/// ("the mesh's static filter"):
+/// - the shear S_x = ṽ_x/ṽ_k (|S_x| ≤ 1) is within E_S = 4r_v/|ṽ_k| + u of the exact one, and
+///   S_z = 1/ṽ_k within E_Sz = 2r_v/ṽ_k² + u·|S_z| (a quotient, as in quotient_error);
+/// - each sheared coordinate, fl(p_x − S_x·p_k) of p = fl(ã − õ), is within
+///   E = 2r_o + E_S·(P + r_o) + 5u·P of the exact one and at most C = 2P in magnitude;
+/// - each edge function, a difference of two products (edge_function), is within
+///   E_e = (4C + 2E)·E + 6u·C² (the inputs, then gamma(2) of 2C²);
+/// - a face is decided hit when its three edge functions are all beyond E_e of 0 with one sign
+///   (the exact ones then share it, and the determinant is not 0), decided missed when two are
+///   beyond E_e with opposite signs; anything else is undecided;
+/// - on a decided hit the determinant, fl(u + v + w), is within E_det = 3E_e + 3u·|det| (the
+///   three weights have one sign, so their sum of magnitudes is |u + v + w|); each scaled
+///   forward coordinate S_z·p_k is within E_z = |S_z|·(r_o + u·P) + E_Sz·(P + r_o) + u·Z of the
+///   exact one and at most Z = |S_z|·P, so the numerator is within
+///   E_tz = |det|·(E_z + 4u·Z) + 3E_e·(Z + E_z), and t = t_z/det within quotient_error;
+/// - every decided hit's t must be placed against (t_min, t_max) (`place`), and the nearest
+///   one's enclosure must lie below every other's: then the exact nearest crossing is on that
+///   face and the fast kernel chose it too (it keeps the strictly nearest).
+/// Same safety factor and subnormal term as the other filters. A decided hit is the fast
+/// kernel's (t, point, face normal).
+inline StaticFilter mesh_static_filter(const Mesh& mesh, const Ray& r, double ro, double rv) {
+  using Outcome = StaticFilter::Outcome;
+  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  StaticFilter out;
+  const ShearedRay<double> sheared(r);
+  const double vk = r.direction[sheared.kz];
+  if (!(std::abs(vk) >= 2 * rv) || vk == 0) return out;
+  const double rb = reciprocal_bound(vk);
+  const double sz = std::abs(sheared.sz);
+  const double e_s = safety * (4 * rv * rb + u + tiny);
+  const double e_sz = safety * (2 * rv * rb * rb + u * sz + tiny);
+  const double p = safety * (mesh.extent() + r.origin.cwiseAbs().maxCoeff());
+  const double e = safety * (2 * ro + e_s * (p + ro) + 5 * u * p + tiny);
+  const double c = 2 * safety * p;
+  const double e_edge = safety * ((4 * c + 2 * e) * e + 6 * u * c * c + tiny);
+  const double z = safety * sz * p;
+  const double e_z = safety * (sz * (ro + u * p) + e_sz * (p + ro) + u * z + tiny);
+  const double e_num = safety * 3 * e_edge * (z + e_z);
+  const double e_z_rel = e_z + 4 * u * z;
+  double best_t = 0, best_e = 0, others_lo = k_infinity;
+  std::size_t best = mesh.faces().size();
+  const auto& vertices = mesh.vertices();
+  for (std::size_t f = 0; f < mesh.faces().size(); ++f) {
+    const Mesh::Face& face = mesh.faces()[f];
+    const TriangleEdges<double> x = triangle_edges(sheared, vertices[face[0]], vertices[face[1]], vertices[face[2]]);
+    const bool above = x.u > e_edge && x.v > e_edge && x.w > e_edge;
+    const bool below = x.u < -e_edge && x.v < -e_edge && x.w < -e_edge;
+    if (!above && !below) {
+      const bool some_above = x.u > e_edge || x.v > e_edge || x.w > e_edge;
+      const bool some_below = x.u < -e_edge || x.v < -e_edge || x.w < -e_edge;
+      if (some_above && some_below) continue;  // decided miss of this face
+      return out;                             // an edge or a vertex too close to call
+    }
+    const double determinant = x.u + x.v + x.w;
+    const double magnitude = std::abs(determinant);
+    const double e_det = safety * (3 * e_edge + 3 * u * magnitude + tiny);
+    if (!(magnitude >= 2 * e_det)) return out;
+    const double t = triangle_t(sheared, x, determinant);
+    const double e_t = quotient_error(t, safety * (magnitude * e_z_rel + e_num + tiny), determinant, e_det);
+    const Placement placement = place(t, e_t, r);
+    if (placement == Placement::undecided) return out;
+    if (placement == Placement::outside) continue;
+    if (best == mesh.faces().size() || t < best_t) {  // NearestHit keeps the strictly nearer
+      if (best != mesh.faces().size()) others_lo = std::min(others_lo, down(best_t - best_e));
+      best = f;
+      best_t = t;
+      best_e = e_t;
+    } else {
+      others_lo = std::min(others_lo, down(t - e_t));
+    }
+  }
+  if (best == mesh.faces().size()) {
+    out.outcome = Outcome::miss;
+    return out;
+  }
+  if (!(up(best_t + best_e) < others_lo)) return out;  // two crossings too close to order
+  out.outcome = Outcome::hit;
+  out.t = best_t;
+  out.error = best_e;
+  out.point = at(r, best_t);
+  out.normal = mesh.face_normals()[best];
+  return out;
+}
+
+/// The static filter of each primitive, by overload: certified.hpp's first stage.
+RAYFORM_INLINE StaticFilter static_filter(const Sphere&, const Ray& r, double ro, double rv) {
+  return sphere_static_filter(r, ro, rv);
+}
+RAYFORM_INLINE StaticFilter static_filter(const Plane&, const Ray& r, double ro, double rv) {
+  return planar_static_filter<false>(r, ro, rv);
+}
+RAYFORM_INLINE StaticFilter static_filter(const Disk&, const Ray& r, double ro, double rv) {
+  return planar_static_filter<true>(r, ro, rv);
+}
+RAYFORM_INLINE StaticFilter static_filter(const Box&, const Ray& r, double ro, double rv) {
+  return box_static_filter(r, ro, rv);
+}
+RAYFORM_INLINE StaticFilter static_filter(const Cylinder&, const Ray& r, double ro, double rv) {
+  return cylinder_static_filter(r, ro, rv);
+}
+RAYFORM_INLINE StaticFilter static_filter(const Cone&, const Ray& r, double ro, double rv) {
+  return cone_static_filter(r, ro, rv);
+}
+inline StaticFilter static_filter(const Mesh& mesh, const Ray& r, double ro, double rv) {
+  return mesh_static_filter(mesh, r, ro, rv);
 }
 
 }  // namespace rayform::detail

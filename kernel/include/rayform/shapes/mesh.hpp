@@ -1,6 +1,7 @@
 // A triangle mesh in object space: closest hit over its triangles by the watertight test.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -58,6 +59,7 @@ class Mesh {
       if (normal.isZero(0.0)) throw InvalidMesh(where + " has zero area (degenerate triangle)");
       data->normals.push_back(normal);
     }
+    for (const Eigen::Vector3d& x : vertices) data->extent = std::max(data->extent, x.cwiseAbs().maxCoeff());
     data->vertices = std::move(vertices);
     data->faces = std::move(faces);
     data_ = std::move(data);
@@ -67,6 +69,8 @@ class Mesh {
   const std::vector<Face>& faces() const { return data_->faces; }
   /// (b − a) × (c − a) of each face, unnormalised.
   const std::vector<Eigen::Vector3d>& face_normals() const { return data_->normals; }
+  /// The largest |coordinate| of any vertex (what the certified mode's bounds scale with).
+  double extent() const { return data_->extent; }
 
   /// The nearest triangle hit in (t_min, t_max), by a linear scan, and the face it lies on;
   /// among triangles hit at exactly the same t (a shared edge or vertex) the first face wins.
@@ -114,6 +118,7 @@ class Mesh {
     std::vector<Eigen::Vector3d> vertices;
     std::vector<Face> faces;
     std::vector<Eigen::Vector3d> normals;
+    double extent = 0;
   };
   std::shared_ptr<const Data> data_;
 };

@@ -61,6 +61,38 @@ RAYFORM_INLINE T edge_function(T cx, T by, T cy, T bx) {
   return fma(cx, by, -p) - fma(cy, bx, -q);
 }
 
+/// The watertight test's per-triangle quantities: the edge functions u, v, w of the sheared
+/// vertices (weights of a, b, c) and the vertices' forward coordinates relative to the origin,
+/// not yet scaled by S_z.
+template <class T>
+struct TriangleEdges {
+  T u, v, w;
+  T za, zb, zc;
+};
+template <class T>
+RAYFORM_INLINE TriangleEdges<T> triangle_edges(const ShearedRay<T>& r, const Vector3<T>& a, const Vector3<T>& b,
+                                               const Vector3<T>& c) {
+  const Vector3<T> pa = a - r.origin, pb = b - r.origin, pc = c - r.origin;
+  const T ax = pa[r.kx] - r.sx * pa[r.kz], ay = pa[r.ky] - r.sy * pa[r.kz];
+  const T bx = pb[r.kx] - r.sx * pb[r.kz], by = pb[r.ky] - r.sy * pb[r.kz];
+  const T cx = pc[r.kx] - r.sx * pc[r.kz], cy = pc[r.ky] - r.sy * pc[r.kz];
+  return {edge_function(cx, by, cy, bx), edge_function(ax, cy, ay, cx), edge_function(bx, ay, by, ax),
+          pa[r.kz], pb[r.kz], pc[r.kz]};
+}
+
+/// Whether the edge functions have mixed signs: the line passes outside the closed triangle.
+template <class T>
+RAYFORM_INLINE bool mixed_signs(const TriangleEdges<T>& e) {
+  return (e.u < T(0) || e.v < T(0) || e.w < T(0)) && (e.u > T(0) || e.v > T(0) || e.w > T(0));
+}
+
+/// The crossing's t = (u·S_z·a_z + v·S_z·b_z + w·S_z·c_z)/(u + v + w), for a non-zero determinant.
+template <class T>
+RAYFORM_INLINE T triangle_t(const ShearedRay<T>& r, const TriangleEdges<T>& e, const T& determinant) {
+  const T tz = e.u * (r.sz * e.za) + e.v * (r.sz * e.zb) + e.w * (r.sz * e.zc);
+  return tz / determinant;
+}
+
 /// Where the ray crosses the closed triangle (a, b, c), or nothing. A ray through an edge or
 /// a vertex shared by two triangles hits at least one of them: the edge functions of a shared
 /// edge are computed from the same sheared vertices and are exact negatives of each other, so
@@ -71,18 +103,11 @@ RAYFORM_INLINE std::optional<TriangleCrossing<T>> cross_triangle(const ShearedRa
                                                                  const Vector3<T>& a,
                                                                  const Vector3<T>& b,
                                                                  const Vector3<T>& c) {
-  const Vector3<T> pa = a - r.origin, pb = b - r.origin, pc = c - r.origin;
-  const T ax = pa[r.kx] - r.sx * pa[r.kz], ay = pa[r.ky] - r.sy * pa[r.kz];
-  const T bx = pb[r.kx] - r.sx * pb[r.kz], by = pb[r.ky] - r.sy * pb[r.kz];
-  const T cx = pc[r.kx] - r.sx * pc[r.kz], cy = pc[r.ky] - r.sy * pc[r.kz];
-  const T u = edge_function(cx, by, cy, bx);
-  const T v = edge_function(ax, cy, ay, cx);
-  const T w = edge_function(bx, ay, by, ax);
-  if ((u < T(0) || v < T(0) || w < T(0)) && (u > T(0) || v > T(0) || w > T(0))) return std::nullopt;
-  const T determinant = u + v + w;
+  const TriangleEdges<T> e = triangle_edges(r, a, b, c);
+  if (mixed_signs(e)) return std::nullopt;
+  const T determinant = e.u + e.v + e.w;
   if (determinant == T(0)) return std::nullopt;
-  const T tz = u * (r.sz * pa[r.kz]) + v * (r.sz * pb[r.kz]) + w * (r.sz * pc[r.kz]);
-  return TriangleCrossing<T>{tz / determinant, u, v, w};
+  return TriangleCrossing<T>{triangle_t(r, e, determinant), e.u, e.v, e.w};
 }
 
 }  // namespace rayform
