@@ -541,13 +541,13 @@ inline StaticFilter mesh_static_filter(const Mesh& mesh, const Ray& r, double ro
   for (std::size_t f = 0; f < mesh.faces().size(); ++f) {
     const Mesh::Face& face = mesh.faces()[f];
     const TriangleEdges<double> x = triangle_edges(sheared, vertices[face[0]], vertices[face[1]], vertices[face[2]]);
-    const bool above = x.u > e_edge && x.v > e_edge && x.w > e_edge;
-    const bool below = x.u < -e_edge && x.v < -e_edge && x.w < -e_edge;
+    // std::min and std::max may drop a NaN weight: a miss is then decided by two others of
+    // opposite signs (right whatever the third), and a hit by none (its determinant is NaN).
+    const double lowest = std::min(std::min(x.u, x.v), x.w), highest = std::max(std::max(x.u, x.v), x.w);
+    const bool above = lowest > e_edge, below = highest < -e_edge;
     if (!above && !below) {
-      const bool some_above = x.u > e_edge || x.v > e_edge || x.w > e_edge;
-      const bool some_below = x.u < -e_edge || x.v < -e_edge || x.w < -e_edge;
-      if (some_above && some_below) continue;  // decided miss of this face
-      return out;                             // an edge or a vertex too close to call
+      if (highest > e_edge && lowest < -e_edge) continue;  // decided miss of this face
+      return out;                                           // an edge or a vertex too close to call
     }
     const double determinant = x.u + x.v + x.w;
     const double magnitude = std::abs(determinant);

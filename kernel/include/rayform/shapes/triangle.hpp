@@ -1,6 +1,7 @@
 // Watertight ray/triangle intersection (Woop, Benthin & Wald, JCGT 2(1), 2013).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <utility>
@@ -81,9 +82,18 @@ RAYFORM_INLINE TriangleEdges<T> triangle_edges(const ShearedRay<T>& r, const Vec
 }
 
 /// Whether the edge functions have mixed signs: the line passes outside the closed triangle.
+/// Compares each with zero only, so that on balls (certified.hpp) a comparison is undecided
+/// only when a weight's sign is.
 template <class T>
 RAYFORM_INLINE bool mixed_signs(const TriangleEdges<T>& e) {
   return (e.u < T(0) || e.v < T(0) || e.w < T(0)) && (e.u > T(0) || e.v > T(0) || e.w > T(0));
+}
+/// The same for doubles by their smallest and largest, with fewer branches. A NaN weight that
+/// std::min or std::max drops changes nothing: with signs mixed among the others it is a miss
+/// either way, and otherwise the determinant is NaN and so is t, which no interval accepts.
+RAYFORM_INLINE bool mixed_signs(const TriangleEdges<double>& e) {
+  const double lowest = std::min(std::min(e.u, e.v), e.w), highest = std::max(std::max(e.u, e.v), e.w);
+  return lowest < 0 && highest > 0;
 }
 
 /// The crossing's t = (u·S_z·a_z + v·S_z·b_z + w·S_z·c_z)/(u + v + w), for a non-zero determinant.
