@@ -25,6 +25,27 @@ TEST_CASE("Interval, operations enclose the exact result and comparisons refuse 
   CHECK_FALSE(Interval(std::numeric_limits<double>::quiet_NaN()) < Interval(1));  // NaN: false, as for doubles
 }
 
+TEST_CASE("Interval, down and up step outward by at least 4u|x| and keep infinities and NaN", "[certified]") {
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double x : {1.0, -3.5, 0x1p1000, -0x1p-1000, 0x1p-1074, 0.0, -std::numeric_limits<double>::max()}) {
+    CAPTURE(x);
+    // At least 4u·|x| below and above, so a value rounded once (within u of its exact result)
+    // is enclosed: the rounding of x − step itself is at most u·|x| the other way.
+    if (std::isfinite(detail::down(x))) CHECK(exact::Rational(detail::down(x)) <= exact::Rational(x) - exact::Rational(std::abs(x)) * exact::Rational(0x1p-52));
+    CHECK(exact::Rational(detail::up(x)) >= exact::Rational(x) + exact::Rational(std::abs(x)) * exact::Rational(0x1p-52));
+    CHECK(detail::down(x) < x);
+    CHECK(detail::up(x) > x);
+  }
+  CHECK(detail::up(std::numeric_limits<double>::max()) == inf);  // outward past the largest double
+  CHECK(detail::down(-std::numeric_limits<double>::max()) == -inf);
+  CHECK(detail::down(inf) == inf);
+  CHECK(detail::up(-inf) == -inf);
+  CHECK(detail::down(-inf) == -inf);
+  CHECK(detail::up(inf) == inf);
+  CHECK(std::isnan(detail::down(std::numeric_limits<double>::quiet_NaN())));
+  CHECK(std::isnan(detail::up(std::numeric_limits<double>::quiet_NaN())));
+}
+
 TEST_CASE("Exact, signs of p + s·√D and brackets, even where the double guess cancels", "[certified]") {
   exact::Field field{exact::Rational(2)};
   CHECK(field.sign({3, -2}) == 1);   // 3 − 2√2 > 0
