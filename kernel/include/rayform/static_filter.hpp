@@ -497,20 +497,24 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
 /// ‖õ‖∞), the forward axis k of ṽ and |ṽ_k| ≥ 2r_v (so the exact v*_k is non-zero with ṽ_k's
 /// sign, and the exact test with the same axes is the exact answer), derived in docs/accuracy.md
 /// ("the mesh's static filter"):
-/// - the shear S_x = ṽ_x/ṽ_k (|S_x| ≤ 1) is within E_S = 4r_v/|ṽ_k| + u of the exact one, and
-///   S_z = 1/ṽ_k within E_Sz = 2r_v/ṽ_k² + u·|S_z| (a quotient, as in quotient_error);
+/// - the shear S_x = ṽ_x/ṽ_k (|S_x| ≤ 1) is within E_S = 2r_v/(|ṽ_k| − r_v) + u of the exact
+///   one (a quotient, as in quotient_error), and S_z = 1/ṽ_k within
+///   E_Sz = r_v·|S_z|/(|ṽ_k| − r_v) + u·|S_z|;
 /// - each sheared coordinate, fl(p_x − S_x·p_k) of p = fl(ã − õ), is within
 ///   E = 2r_o + E_S·(P + r_o) + 5u·P of the exact one and at most C = 2P in magnitude;
 /// - each edge function, a difference of two products (edge_function), is within
-///   E_e = (4C + 2E)·E + 6u·C² (the inputs, then gamma(2) of 2C²);
-/// - a face is decided hit when its three edge functions are all beyond E_e of 0 with one sign
-///   (the exact ones then share it, and the determinant is not 0), decided missed when two are
-///   beyond E_e with opposite signs; anything else is undecided;
-/// - on a decided hit the determinant, fl(u + v + w), is within E_det = 3E_e + 3u·|det| (the
-///   three weights have one sign, so their sum of magnitudes is |u + v + w|); each scaled
-///   forward coordinate S_z·p_k is within E_z = |S_z|·(r_o + u·P) + E_Sz·(P + r_o) + u·Z of the
-///   exact one and at most Z = |S_z|·P, so the numerator is within
-///   E_tz = |det|·(E_z + 4u·Z) + 3E_e·(Z + E_z), and t = t_z/det within quotient_error;
+///   E_e(C) = (4C + 2E)·E + 6u·C² (the inputs, then gamma(2) of 2C²);
+/// - a face is decided hit when its three edge functions are all beyond E_e(2P) of 0 with one
+///   sign (the exact ones then share it, and the determinant is not 0), decided missed when
+///   two are beyond it with opposite signs; anything else is undecided;
+/// - on a decided hit the exact origin lies inside the exact sheared triangle, so every
+///   sheared coordinate is at most H = (2 + E_S)·L + E with L the mesh's largest edge
+///   coordinate (|S*| ≤ 1 + E_S), and the weights are within E_h = min(E_e(2P), E_e(H));
+/// - the determinant, fl(u + v + w), is within E_det = 3E_h + 3u·|det| (the three weights have
+///   one sign, so their sum of magnitudes is |u + v + w|); each scaled forward coordinate
+///   S_z·p_k is within E_z = |S_z|·(r_o + u·P) + E_Sz·(P + r_o) + u·Z of the exact one and at
+///   most Z = |S_z|·P, so the numerator is within E_tz = |det|·(E_z + 4u·Z) + 3E_h·(Z + E_z),
+///   and t = t_z/det within quotient_error;
 /// - every decided hit's t must be placed against (t_min, t_max) (`place`), and the nearest
 ///   one's enclosure must lie below every other's: then the exact nearest crossing is on that
 ///   face and the fast kernel chose it too (it keeps the strictly nearest).
@@ -523,18 +527,29 @@ inline StaticFilter mesh_static_filter(const Mesh& mesh, const Ray& r, double ro
   const ShearedRay<double> sheared(r);
   const double vk = r.direction[sheared.kz];
   if (!(std::abs(vk) >= 2 * rv) || vk == 0) return out;
-  const double rb = reciprocal_bound(vk);
   const double sz = std::abs(sheared.sz);
-  const double e_s = safety * (4 * rv * rb + u + tiny);
-  const double e_sz = safety * (2 * rv * rb * rb + u * sz + tiny);
   const double p = safety * (mesh.extent() + r.origin.cwiseAbs().maxCoeff());
-  const double e = safety * (2 * ro + e_s * (p + ro) + 5 * u * p + tiny);
-  const double c = 2 * safety * p;
-  const double e_edge = safety * ((4 * c + 2 * e) * e + 6 * u * c * c + tiny);
   const double z = safety * sz * p;
+  // A weight's bound for sheared coordinates at most `size` in magnitude, each within e.
+  const auto weight_error = [&](double size, double e) RAYFORM_INLINE_LAMBDA {
+    return safety * ((4 * size + 2 * e) * e + 6 * u * size * size + tiny);
+  };
+  // The shear's bounds, with one division a ray (reciprocal_bound could be twice 1/|ṽ_k|, and
+  // E_S multiplies every sheared coordinate's bound): gap ≥ 1/|v*_k| within the safety factor.
+  const double gap = 1 / (std::abs(vk) - rv);
+  const double e_s = safety * (2 * rv * gap + u + tiny);
+  const double e_sz = safety * (rv * sz * gap + u * sz + tiny);
+  // The sheared coordinates' bound E and the scaled forward coordinates' E_z.
+  const double e = safety * (2 * ro + e_s * (p + ro) + 5 * u * p + tiny);
   const double e_z = safety * (sz * (ro + u * p) + e_sz * (p + ro) + u * z + tiny);
-  const double e_num = safety * 3 * e_edge * (z + e_z);
-  const double e_z_rel = e_z + 4 * u * z;
+  const double e_edge = weight_error(2 * safety * p, e);
+  // On a decided hit the exact ray's origin lies inside the exact sheared triangle, so each
+  // exact sheared coordinate is within the triangle's sheared size, (2 + E_S)·(largest edge),
+  // of 0 (|S*| ≤ 1 + E_S), and each computed one within that plus E: the weights' bound again
+  // with this size for 2P, tighter by up to P over the face's size, for t's enclosure.
+  const double size = safety * ((2 + e_s) * safety * mesh.largest_edge() + e);
+  const double e_hit = std::min(e_edge, weight_error(size, e));
+  const double e_num_face = safety * 3 * e_hit * (z + e_z);
   double best_t = 0, best_e = 0, others_lo = k_infinity;
   std::size_t best = mesh.faces().size();
   const auto& vertices = mesh.vertices();
@@ -551,10 +566,10 @@ inline StaticFilter mesh_static_filter(const Mesh& mesh, const Ray& r, double ro
     }
     const double determinant = x.u + x.v + x.w;
     const double magnitude = std::abs(determinant);
-    const double e_det = safety * (3 * e_edge + 3 * u * magnitude + tiny);
+    const double e_det = safety * (3 * e_hit + 3 * u * magnitude + tiny);
     if (!(magnitude >= 2 * e_det)) return out;
     const double t = triangle_t(sheared, x, determinant);
-    const double e_t = quotient_error(t, safety * (magnitude * e_z_rel + e_num + tiny), determinant, e_det);
+    const double e_t = quotient_error(t, safety * (magnitude * (e_z + 4 * u * z) + e_num_face + tiny), determinant, e_det);
     const Placement placement = place(t, e_t, r);
     if (placement == Placement::undecided) return out;
     if (placement == Placement::outside) continue;

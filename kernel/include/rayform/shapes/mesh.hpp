@@ -58,6 +58,10 @@ class Mesh {
       const Eigen::Vector3d normal = (vertices[face[1]] - a).cross(vertices[face[2]] - a);
       if (normal.isZero(0.0)) throw InvalidMesh(where + " has zero area (degenerate triangle)");
       data->normals.push_back(normal);
+      for (int i = 0; i < 3; ++i) {
+        const Eigen::Vector3d edge = vertices[face[(i + 1) % 3]] - vertices[face[i]];
+        data->largest_edge = std::max(data->largest_edge, edge.cwiseAbs().maxCoeff());
+      }
     }
     for (const Eigen::Vector3d& x : vertices) data->extent = std::max(data->extent, x.cwiseAbs().maxCoeff());
     data->vertices = std::move(vertices);
@@ -71,6 +75,9 @@ class Mesh {
   const std::vector<Eigen::Vector3d>& face_normals() const { return data_->normals; }
   /// The largest |coordinate| of any vertex (what the certified mode's bounds scale with).
   double extent() const { return data_->extent; }
+  /// The largest |coordinate| of any face's edge vector, as computed in double (within a
+  /// factor 1 + u of the exact one; the certified mode's bound on a hit face's size).
+  double largest_edge() const { return data_->largest_edge; }
 
   /// The nearest triangle hit in (t_min, t_max), by a linear scan, and the face it lies on;
   /// among triangles hit at exactly the same t (a shared edge or vertex) the first face wins.
@@ -119,6 +126,7 @@ class Mesh {
     std::vector<Face> faces;
     std::vector<Eigen::Vector3d> normals;
     double extent = 0;
+    double largest_edge = 0;
   };
   std::shared_ptr<const Data> data_;
 };
