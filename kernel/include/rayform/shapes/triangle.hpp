@@ -62,24 +62,9 @@ RAYFORM_INLINE T edge_function(T cx, T by, T cy, T bx) {
   return fma(cx, by, -p) - fma(cy, bx, -q);
 }
 
-/// A triangle's vertices relative to the ray's origin, sheared: (x, y) in the plane across the
-/// ray (the ray is then the origin) and the forward coordinate, not yet scaled by S_z.
-template <class T>
-struct ShearedTriangle {
-  T ax, ay, bx, by, cx, cy;
-  T za, zb, zc;
-};
-template <class T>
-RAYFORM_INLINE ShearedTriangle<T> shear_triangle(const ShearedRay<T>& r, const Vector3<T>& a, const Vector3<T>& b,
-                                                 const Vector3<T>& c) {
-  const Vector3<T> pa = a - r.origin, pb = b - r.origin, pc = c - r.origin;
-  return {pa[r.kx] - r.sx * pa[r.kz], pa[r.ky] - r.sy * pa[r.kz], pb[r.kx] - r.sx * pb[r.kz],
-          pb[r.ky] - r.sy * pb[r.kz], pc[r.kx] - r.sx * pc[r.kz], pc[r.ky] - r.sy * pc[r.kz],
-          pa[r.kz],                   pb[r.kz],                   pc[r.kz]};
-}
-
 /// The watertight test's per-triangle quantities: the edge functions u, v, w of the sheared
-/// vertices (weights of a, b, c) and the vertices' forward coordinates.
+/// vertices (weights of a, b, c) and the vertices' forward coordinates relative to the origin,
+/// not yet scaled by S_z.
 template <class T>
 struct TriangleEdges {
   T u, v, w;
@@ -88,9 +73,12 @@ struct TriangleEdges {
 template <class T>
 RAYFORM_INLINE TriangleEdges<T> triangle_edges(const ShearedRay<T>& r, const Vector3<T>& a, const Vector3<T>& b,
                                                const Vector3<T>& c) {
-  const ShearedTriangle<T> s = shear_triangle(r, a, b, c);
-  return {edge_function(s.cx, s.by, s.cy, s.bx), edge_function(s.ax, s.cy, s.ay, s.cx),
-          edge_function(s.bx, s.ay, s.by, s.ax), s.za, s.zb, s.zc};
+  const Vector3<T> pa = a - r.origin, pb = b - r.origin, pc = c - r.origin;
+  const T ax = pa[r.kx] - r.sx * pa[r.kz], ay = pa[r.ky] - r.sy * pa[r.kz];
+  const T bx = pb[r.kx] - r.sx * pb[r.kz], by = pb[r.ky] - r.sy * pb[r.kz];
+  const T cx = pc[r.kx] - r.sx * pc[r.kz], cy = pc[r.ky] - r.sy * pc[r.kz];
+  return {edge_function(cx, by, cy, bx), edge_function(ax, cy, ay, cx), edge_function(bx, ay, by, ax),
+          pa[r.kz], pb[r.kz], pc[r.kz]};
 }
 
 /// Whether the edge functions have mixed signs: the line passes outside the closed triangle.
