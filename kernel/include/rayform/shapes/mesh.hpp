@@ -58,7 +58,7 @@ class Mesh {
       const Eigen::Vector3d normal = (vertices[face[1]] - a).cross(vertices[face[2]] - a);
       if (normal.isZero(0.0)) throw InvalidMesh(where + " has zero area (degenerate triangle)");
       data->normals.push_back(normal);
-      for (int i = 0; i < 3; ++i) {
+      for (std::size_t i = 0; i < 3; ++i) {
         const Eigen::Vector3d edge = vertices[face[(i + 1) % 3]] - vertices[face[i]];
         data->largest_edge = std::max(data->largest_edge, edge.cwiseAbs().maxCoeff());
       }
