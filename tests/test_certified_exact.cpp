@@ -25,16 +25,20 @@ TEST_CASE("Interval, operations enclose the exact result and comparisons refuse 
   CHECK_FALSE(Interval(std::numeric_limits<double>::quiet_NaN()) < Interval(1));  // NaN: false, as for doubles
 }
 
-TEST_CASE("Interval, down and up step outward by at least 4u|x| and keep infinities and NaN", "[certified]") {
+TEST_CASE("Interval, down and up move x outward by more than one rounding and keep infinities and NaN",
+          "[certified]") {
   const double inf = std::numeric_limits<double>::infinity();
+  const exact::Rational three_u = exact::Rational(3) * exact::Rational(0x1p-53);
   for (const double x : {1.0, -3.5, 0x1p1000, -0x1p-1000, 0x1p-1074, 0.0, -std::numeric_limits<double>::max()}) {
     CAPTURE(x);
-    // At least 4u·|x| below and above, so a value rounded once (within u of its exact result)
-    // is enclosed: the rounding of x − step itself is at most u·|x| the other way.
-    if (std::isfinite(detail::down(x))) CHECK(exact::Rational(detail::down(x)) <= exact::Rational(x) - exact::Rational(std::abs(x)) * exact::Rational(0x1p-52));
-    CHECK(exact::Rational(detail::up(x)) >= exact::Rational(x) + exact::Rational(std::abs(x)) * exact::Rational(0x1p-52));
-    CHECK(detail::down(x) < x);
-    CHECK(detail::up(x) > x);
+    // The step is 4u·|x| + 2^-1074 and rounding x ∓ step gives back at most u·|x ∓ step|, so
+    // the result is at least 3u·|x| (to first order) beyond x: more than the u·|x| by which a
+    // value rounded once can miss its exact result.
+    const double lo = detail::down(x), hi = detail::up(x);
+    if (std::isfinite(lo)) CHECK(exact::Rational(lo) <= exact::Rational(x) - three_u * exact::Rational(std::abs(x)));
+    CHECK(exact::Rational(hi) >= exact::Rational(x) + three_u * exact::Rational(std::abs(x)));
+    CHECK(lo < x);
+    CHECK(hi > x);
   }
   CHECK(detail::up(std::numeric_limits<double>::max()) == inf);  // outward past the largest double
   CHECK(detail::down(-std::numeric_limits<double>::max()) == -inf);

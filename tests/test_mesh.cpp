@@ -83,8 +83,15 @@ TEST_CASE("Mesh, bad meshes are refused with the face or vertex named", "[mesh]"
   CHECK_THROWS_WITH(Mesh({{0, 0, 0}, {1, 0, 0}, {0, NAN, 0}}, {{0, 1, 2}}), Contains("vertex 2 is not finite"));
 }
 
-TEST_CASE("Mesh, extent: the largest vertex coordinate in magnitude, unused vertices included", "[mesh]") {
+TEST_CASE("Mesh, extent and largest edge: the magnitudes the certified mode's bounds scale with", "[mesh]") {
   CHECK(quad().extent() == 1);
+  CHECK(quad().largest_edge() == 2);  // the square's sides and its diagonal (−2, −2, 0)
+  // Every vertex counts for the extent, used or not; only faces' edges for the largest edge:
+  // (1, 0, 0), (−1, 2, 0) and (0, −2, 0).
   const Mesh mesh({{0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {-3, 0.5, 0}}, {{0, 1, 2}});
-  CHECK(mesh.extent() == 3);  // the certified mode's bounds need every vertex covered
+  CHECK(mesh.extent() == 3);
+  CHECK(mesh.largest_edge() == 2);
+  const Mesh far({{100, 0, 0}, {100.5, 0, 0}, {100, 0, -0.25}}, {{0, 1, 2}});
+  CHECK(far.extent() == 100.5);
+  CHECK(far.largest_edge() == 0.5);  // edges, not positions
 }
