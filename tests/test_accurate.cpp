@@ -62,22 +62,36 @@ TEST_CASE("Accurate, faithful t and near-exact normals on every primitive's well
 
 TEST_CASE("Accurate, identity and translation transforms: the shortcuts stay faithful and unit", "[accurate][reference]") {
   // The near path's shortcuts apply only here: the plane's and the disk's t taken as the fast
-  // kernel's under the identity (one correctly rounded division), the faces' axis normals and
-  // the sphere's refined point used as unit normals without normalising. The benign family's
-  // object-space rays, placed by the identity and by a translation.
+  // kernel's under the identity (one correctly rounded division), every other face's and cap's
+  // t by one division and its exact remainder (detail::face_hit_by_division), the faces' axis
+  // normals and the sphere's refined point used as unit normals without normalising. The
+  // benign family's object-space rays, placed by the identity and by two translations: one
+  // whose components the world origins cancel exactly (o − c is exact), one of small inexact
+  // components, so that o − c rounds and its lo part counts.
   const cases::Evaluator accurate = cases::evaluator("accurate");
   const Transform move = Transform::translate({3.25, -7.5, 1e3 / 3});
+  const Transform nudge = Transform::translate({1.0 / 3, -0.1, 0.7});
   for (const std::string& shape : cases::shape_names()) {
-    long hits = 0;
+    long hits = 0, face_hits = 0;
     for (const cases::Case& benign : cases::suite_cases("benign", shape, 200, 20261215)) {
       const Ray object_ray = to_object_space(benign.transform, benign.ray);
-      for (const Transform& m : {Transform(), move}) {
+      for (const Transform& m : {Transform(), move, nudge}) {
         const Eigen::Vector3d offset = m.world_from_object().topRightCorner<3, 1>();
         const cases::Case c{benign.id, benign.shape, m, Ray{object_ray.origin + offset, object_ray.direction}};
         CAPTURE(shape, c.id.dump(), to_string(m.kind()), c.ray.origin.transpose(), c.ray.direction.transpose());
-        hits += require_faithful(accurate, c);
+        if (!require_faithful(accurate, c)) continue;
+        ++hits;
+        // A face's or cap's t is rounded once from within about u² of the exact t: correctly
+        // rounded unless the exact t lies within about 2^-52 ulp of a midpoint, which random
+        // rays do not meet. An axis normal (two exact zeros) marks a face hit.
+        const auto hit = accurate(c);
+        if ((hit->normal.array() == 0).count() == 2) {
+          ++face_hits;
+          REQUIRE(hit->t == cases::exact_answer(c).hit->rounded.t);
+        }
       }
     }
-    CHECK(hits >= 200);  // coverage only: about half of the 2 × 200 rays hit
+    CHECK(hits >= 300);  // coverage only: about half of the 3 × 200 rays hit
+    if (shape != "sphere" && shape != "mesh") CHECK(face_hits >= 50);  // coverage only: the caps and the base get fewer
   }
 }

@@ -404,6 +404,37 @@ RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray,
   return solve_refined(f, m.object_from_world(), world);
 }
 
+/// A face or cap side·p_axis = height under an identity or translation transform: the exact
+/// object ray is (o − c, v), so the exact t is N/v_axis with N = (c_axis + side·height) − o_axis,
+/// a sum of three doubles (side = ±1). N as hi + lo by two TwoSums (the second lo part's
+/// rounding is u² of N); t₀ = fl(N_hi/v_axis); the division's remainder N_hi − t₀·v_axis is
+/// exact by one FMA, so t = t₀ + (remainder + N_lo)/v_axis, whose correction (at most about an
+/// ulp of t₀) carries a relative error of 2u: t is rounded once from within u² of the exact t,
+/// faithful, and correctly rounded but for near-ties. No Newton step, no pairs for the point.
+/// Should t leave (t_min, t_max), the fast answer.
+template <class Shape>
+RAYFORM_INLINE std::optional<Hit> face_hit_by_division(const Instance<Shape>& instance, const Ray& ray,
+                                                       const PartHit& found) {
+  const Transform& m = instance.world_from_object;
+  const int axis = found.axis;
+  const double v = ray.direction[axis];
+  const double c = m.kind() == TransformKind::translation ? m.world_from_object()(axis, 3) : 0.0;  // M's translation
+  const DoubleDouble shifted = two_sum(c, -ray.origin[axis]);
+  const DoubleDouble numerator = two_sum(shifted.hi, found.side * found.height);
+  const double t0 = numerator.hi / v;
+  const double remainder = std::fma(-t0, v, numerator.hi);
+  const double t = t0 + (remainder + (numerator.lo + shifted.lo)) / v;
+  if (!in_interval(ray, t)) return fast_answer(instance, ray);
+  const Eigen::Matrix4d& f = m.world_from_object();
+  Eigen::Vector3d object_point;
+  for (int i = 0; i < 3; ++i) {
+    const double offset = m.kind() == TransformKind::translation ? ray.origin[i] - f(i, 3) : ray.origin[i];
+    object_point[i] = std::fma(t, ray.direction[i], offset);
+  }
+  object_point[axis] = found.side * found.height;  // on the face, exactly
+  return Hit{t, at(ray, t), found.hit.normal, object_point};
+}
+
 }  // namespace detail
 
 /// Accurate mode, world space: the closest hit with t within about one ulp of the exact t and
@@ -426,11 +457,15 @@ std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray
   }
   const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, r);
   if (!found) return std::nullopt;
-  if (m.kind() == TransformKind::identity && found->kind == detail::PartKind::face && found->height == 0) {
-    // The plane's and the disk's t under the identity: (0 − o_z)/v_z of the world ray itself,
-    // one correctly rounded division of exact numbers, so already the double nearest the exact
-    // t (a Newton step would return it unchanged).
-    return Hit{found->hit.t, at(ray, found->hit.t), found->hit.normal, found->hit.point};
+  if (found->kind == detail::PartKind::face &&
+      (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation)) {
+    if (m.kind() == TransformKind::identity && found->height == 0) {
+      // The plane's and the disk's t under the identity: (0 − o_z)/v_z of the world ray
+      // itself, one correctly rounded division of exact numbers, so already the double nearest
+      // the exact t.
+      return Hit{found->hit.t, at(ray, found->hit.t), found->hit.normal, found->hit.point};
+    }
+    return detail::face_hit_by_division(instance, ray, *found);
   }
   return detail::refined_hit(instance, ray, *found, detail::object_point_pair(m, ray, found->hit.t),
                              {r.direction, Eigen::Vector3d::Zero()}, 0);
