@@ -390,18 +390,41 @@ template <class Shape>
   return refined_hit(instance, ray, *found, add_scaled(origin, found->hit.t, r.direction), r.direction, shift);
 }
 
-/// The object point A⁻¹·((o − c) + t·d) of the world ray's point at t, as pairs: o − c exactly
-/// (TwoSum), t·d added by add_scaled (about u² of the terms' size), then solved against M's
-/// linear part with residual refinement (none needed for identity and translation). Near the
-/// object the world point is of the object's size, so the solve's error is too, however far
-/// the ray's origin.
-RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray, double t) {
+/// The object point A⁻¹·((o − c) + t·d) of the world ray's point at t, as pairs. Identity and
+/// translation: o − c exactly (TwoSum), then t·d added by add_scaled (about u² of the terms'
+/// size). Otherwise one step of residual refinement from the fast kernel's object point y₀:
+/// r = (o − c) + t·d − A·y₀ by Dot2 over its six terms per row (o_i − c_i first, an exact
+/// TwoSum, so a far translation costs nothing; t·d_i and each A_ij·y₀_j by TwoProd; the hi
+/// parts summed by TwoSum, every error gathered), then y = y₀ + X·r, unevaluated. As in
+/// solve_refined, y − A⁻¹w = (I − X·A)(A⁻¹w − y₀): y₀ is within about κ·u·(|õ| + |t·ṽ|) of the
+/// exact point, so y is within about κ²·u²·(|õ| + |t·ṽ|), u² of the object's size for an
+/// origin within k_recentring_distance. One sum instead of forming the world point as a pair
+/// and then solving (measured in `rayform bench`, see docs/performance.md).
+RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray, double t, const Eigen::Vector3d& y0) {
   if (m.kind() == TransformKind::identity) return add_scaled(ray.origin, t, ray.direction);
   const Eigen::Matrix4d& f = m.world_from_object();
-  const Vector3Pair offset = two_sum(ray.origin, Eigen::Vector3d(-f(0, 3), -f(1, 3), -f(2, 3)));
-  const Vector3Pair world = add_scaled(offset, t, ray.direction);
-  if (m.kind() == TransformKind::translation) return world;
-  return solve_refined(f, m.object_from_world(), world);
+  if (m.kind() == TransformKind::translation) {
+    const Vector3Pair offset = two_sum(ray.origin, Eigen::Vector3d(-f(0, 3), -f(1, 3), -f(2, 3)));
+    return add_scaled(offset, t, ray.direction);
+  }
+  Eigen::Vector3d residual;
+  for (int i = 0; i < 3; ++i) {
+    const DoubleDouble offset = two_sum(ray.origin[i], -f(i, 3));
+    const DoubleDouble step = two_product(t, ray.direction[i]);
+    DoubleDouble sum = two_sum(offset.hi, step.hi);
+    double error = offset.lo + step.lo + sum.lo;
+    for (int j = 0; j < 3; ++j) {
+      const DoubleDouble product = two_product(-f(i, j), y0[j]);
+      sum = two_sum(sum.hi, product.hi);
+      error += sum.lo + product.lo;
+    }
+    residual[i] = sum.hi + error;
+  }
+  const Eigen::Matrix4d& x = m.object_from_world();
+  Vector3Pair y;
+  y.hi = y0;
+  for (int i = 0; i < 3; ++i) y.lo[i] = (x(i, 0) * residual[0] + x(i, 1) * residual[1]) + x(i, 2) * residual[2];
+  return y;
 }
 
 /// A face or cap side·p_axis = height under an identity or translation transform: the exact
@@ -467,7 +490,7 @@ std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray
     }
     return detail::face_hit_by_division(instance, ray, *found);
   }
-  return detail::refined_hit(instance, ray, *found, detail::object_point_pair(m, ray, found->hit.t),
+  return detail::refined_hit(instance, ray, *found, detail::object_point_pair(m, ray, found->hit.t, at(r, found->hit.t)),
                              {r.direction, Eigen::Vector3d::Zero()}, 0);
 }
 
