@@ -395,7 +395,8 @@ template <class Shape>
 /// size). Otherwise one step of residual refinement from the fast kernel's object point y₀:
 /// r = (o − c) + t·d − A·y₀ by Dot2 over its six terms per row (o_i − c_i first, an exact
 /// TwoSum, so a far translation costs nothing; t·d_i and each A_ij·y₀_j by TwoProd; the hi
-/// parts summed by TwoSum, every error gathered), then y = y₀ + X·r, unevaluated. As in
+/// parts summed pairwise by TwoSum, three deep rather than five, every error gathered), then
+/// y = y₀ + X·r, unevaluated. As in
 /// solve_refined, y − A⁻¹w = (I − X·A)(A⁻¹w − y₀): y₀ is within about κ·u·(|õ| + |t·ṽ|) of the
 /// exact point, so y is within about κ²·u²·(|õ| + |t·ṽ|), u² of the object's size for an
 /// origin within k_recentring_distance. One sum instead of forming the world point as a pair
@@ -411,14 +412,12 @@ RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray,
   for (int i = 0; i < 3; ++i) {
     const DoubleDouble offset = two_sum(ray.origin[i], -f(i, 3));
     const DoubleDouble step = two_product(t, ray.direction[i]);
-    DoubleDouble sum = two_sum(offset.hi, step.hi);
-    double error = offset.lo + step.lo + sum.lo;
-    for (int j = 0; j < 3; ++j) {
-      const DoubleDouble product = two_product(-f(i, j), y0[j]);
-      sum = two_sum(sum.hi, product.hi);
-      error += sum.lo + product.lo;
-    }
-    residual[i] = sum.hi + error;
+    const DoubleDouble p0 = two_product(-f(i, 0), y0[0]), p1 = two_product(-f(i, 1), y0[1]),
+                       p2 = two_product(-f(i, 2), y0[2]);
+    const DoubleDouble world = two_sum(offset.hi, step.hi), near = two_sum(p0.hi, p1.hi);
+    const DoubleDouble image = two_sum(near.hi, p2.hi), sum = two_sum(world.hi, image.hi);
+    const double error = ((offset.lo + step.lo) + (world.lo + near.lo)) + ((p0.lo + p1.lo) + (p2.lo + image.lo));
+    residual[i] = sum.hi + (sum.lo + error);
   }
   const Eigen::Matrix4d& x = m.object_from_world();
   Vector3Pair y;
