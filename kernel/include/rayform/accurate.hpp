@@ -44,7 +44,7 @@ namespace detail {
 /// y = A⁻¹·d for a pair d, by the kernel's inverse X and one step of residual refinement
 /// against A itself: y₀ = fl(X·d_hi); r = d − A·y₀ formed as if in twice the working
 /// precision (Dot2 of Ogita, Rump & Oishi 2005: every product by TwoProd, the partial sums by
-/// TwoSum, the errors gathered); y = y₀ + X·r, returned as the unevaluated pair (y₀, X·r),
+/// TwoSum, pairwise, the errors gathered); y = y₀ + X·r, returned as the unevaluated pair (y₀, X·r),
 /// not renormalised (|X·r| is about ρ·|y₀|: `renormalised` makes hi the nearest double). X's
 /// relative error ρ (about κ·u) leaves y with a relative error of about ρ² + κ·u² (Higham,
 /// "Accuracy and Stability of Numerical Algorithms", §12.1): the error of the double M⁻¹
@@ -62,17 +62,15 @@ RAYFORM_INLINE Vector3Pair solve_refined(const A& a, const X& x, const Vector3Pa
     return r;
   };
   const Eigen::Vector3d y0 = times(d.hi);
-  Eigen::Vector3d sum = d.hi, error = d.lo;
-  for (int j = 0; j < 3; ++j) {
-    for (int i = 0; i < 3; ++i) {
-      const DoubleDouble product = two_product(-y0[j], a(i, j));
-      const DoubleDouble partial = two_sum(sum[i], product.hi);
-      sum[i] = partial.hi;
-      error[i] += partial.lo + product.lo;
-    }
-  }
   Eigen::Vector3d residual;
-  for (int i = 0; i < 3; ++i) residual[i] = sum[i] + error[i];
+  for (int i = 0; i < 3; ++i) {
+    // d_i − Σ_j a_ij·y0_j: the products by TwoProd, the hi parts summed pairwise by TwoSum.
+    const DoubleDouble p0 = two_product(-y0[0], a(i, 0)), p1 = two_product(-y0[1], a(i, 1)),
+                       p2 = two_product(-y0[2], a(i, 2));
+    const DoubleDouble first = two_sum(d.hi[i], p0.hi), rest = two_sum(p1.hi, p2.hi);
+    const DoubleDouble sum = two_sum(first.hi, rest.hi);
+    residual[i] = sum.hi + (((d.lo[i] + p0.lo) + (first.lo + rest.lo)) + ((p1.lo + p2.lo) + sum.lo));
+  }
   return {y0, times(residual)};
 }
 
