@@ -109,3 +109,36 @@ TEST_CASE("Properties, certified decisions equal the reference's and its enclosu
         c.shape);
   });
 }
+
+TEST_CASE("Properties, the accurate mode is faithful where the case is decided", "[properties][reference]") {
+  // Transforms of every kind the accurate mode has its own path for: the seed order (rigid,
+  // similarity or affine: the refined object point), a translation alone and the identity (the
+  // pairs, and the faces' division with its remainder).
+  const auto transforms = rc::gen::oneOf(
+      seed_order_transform(),
+      rc::gen::map(rc::gen::tuple(uniform(-1e6, 1e6), uniform(-1e6, 1e6), uniform(-1e6, 1e6)),
+                   [](const std::tuple<double, double, double>& v) {
+                     return build({{4, {std::get<0>(v), std::get<1>(v), std::get<2>(v)}}});
+                   }),
+      rc::gen::just(build({})));
+  rc::prop("hit/miss as the reference's, t within one ulp of the exact t", [transforms] {
+    const auto c = *shape_case(transforms);
+    RC_TAG(c.shape_name, to_string(c.built.transform.kind()));
+    // The mode's promise covers well-conditioned cases: answers known by construction, with the
+    // object-space line's error below half the margin.
+    RC_PRE(decided(c.kind) && within_margin(c.built.transform, c.ray));
+    const auto [exact, accurate] = std::visit(
+        [&](const auto& s) {
+          return std::make_pair(reference::intersect(s, c.built.transform, c.ray),
+                                intersect_accurate(Instance{s, c.built.transform}, c.ray));
+        },
+        c.shape);
+    RC_LOG() << c.shape_name << " " << to_string(c.kind) << " " << to_string(c.built.transform.kind()) << "\n"
+             << c.built.transform.world_from_object() << "\norigin " << c.ray.origin.transpose() << " direction "
+             << c.ray.direction.transpose() << "\n";
+    RC_ASSERT(accurate.has_value() == exact.hit.has_value());
+    if (!exact.hit) return;
+    RC_LOG() << "t " << accurate->t << " exact " << exact.hit->rounded.t << "\n";
+    RC_ASSERT(ulp_distance(accurate->t, exact.hit->rounded.t) <= 1U);
+  });
+}

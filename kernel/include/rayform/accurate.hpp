@@ -312,8 +312,7 @@ template <class Shape>
 /// The Newton steps and the answer, for a fast hit `found` at object point `p` (pairs) on a
 /// line of object direction `direction`, at line parameter s0 = found.hit.t measured from a
 /// point `shift` along the world ray. One Newton step on the part's implicit function, by
-/// Dot2 along the line (a second when the first moved s by more than 2^-26 of it: the fast
-/// root was then poor enough that the first step's quadratic error could still show); then
+/// Dot2 along the line, and a second when the first moved s by more than 2^-32 of it; then
 /// t = shift + s rounded once. The normal is the part's gradient at the refined point, taken
 /// to the world by the inverse transpose (solved against Aᵀ with refinement for affine
 /// transforms). Should the refined t leave (t_min, t_max) (a hit within rounding of a bound),
@@ -334,9 +333,13 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   };
   double delta = newton_step();
   double correction = delta;  // s = s0 − correction, kept unevaluated
-  if (std::abs(delta) > 0x1p-26 * std::abs(s0)) {
-    // A second step only when the first moved s by more than 2^-26 of it: the fast root was
-    // then poor enough that the first step's quadratic error could still show.
+  // Along the line the part's function is a quadratic F(s), so after a step δ the error left
+  // is about C·(δ/s0)²·|s0| with C = |s0·F''/(2F')| (for the sphere, the object-space distance
+  // to the hit over 2·cos θ; 0 for faces and triangles). Unless δ exceeds 2^-32·|s0| that is
+  // below 2^-55·|s0|, a quarter of t's ulp, for every C ≤ 512; otherwise a second step. (The
+  // previous 2^-26 let 2–6 ulp errors through when the fast object ray had cancelled, a 10⁻³
+  // object 10⁶ from the world origin: properties_reference.cpp's accurate property.)
+  if (std::abs(delta) > 0x1p-32 * std::abs(s0)) {
     p = add_scaled(p, -delta, direction);
     delta = newton_step();
     correction += delta;
@@ -394,11 +397,12 @@ template <class Shape>
 /// r = (o − c) + t·d − A·y₀ by Dot2 over its six terms per row (o_i − c_i first, an exact
 /// TwoSum, so a far translation costs nothing; t·d_i and each A_ij·y₀_j by TwoProd; the hi
 /// parts summed pairwise by TwoSum, three deep rather than five, every error gathered), then
-/// y = y₀ + X·r, unevaluated. As in
-/// solve_refined, y − A⁻¹w = (I − X·A)(A⁻¹w − y₀): y₀ is within about κ·u·(|õ| + |t·ṽ|) of the
-/// exact point, so y is within about κ²·u²·(|õ| + |t·ṽ|), u² of the object's size for an
-/// origin within k_recentring_distance. One sum instead of forming the world point as a pair
-/// and then solving (measured in `rayform bench`, see docs/performance.md).
+/// y = y₀ + X·r, renormalised. As in solve_refined, y − A⁻¹w = (I − X·A)(A⁻¹w − y₀): y is
+/// off by about κ·u times y₀'s error, which is the fast object ray's, about
+/// u·(‖X‖·‖o‖ + ‖x_c‖) + κ·u·|t·ṽ| (large against the object when both the origin and the
+/// object are far from the world's origin: 10⁻⁷ of a 10⁻³ object 10⁶ away), so y is within
+/// about u² of that scale. One sum instead of forming the world point as a pair and then
+/// solving (measured in `rayform bench`, see docs/performance.md).
 RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray, double t, const Eigen::Vector3d& y0) {
   if (m.kind() == TransformKind::identity) return add_scaled(ray.origin, t, ray.direction);
   const Eigen::Matrix4d& f = m.world_from_object();
@@ -418,10 +422,13 @@ RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray,
     residual[i] = sum.hi + (sum.lo + error);
   }
   const Eigen::Matrix4d& x = m.object_from_world();
-  Vector3Pair y;
-  y.hi = y0;
-  for (int i = 0; i < 3; ++i) y.lo[i] = (x(i, 0) * residual[0] + x(i, 1) * residual[1]) + x(i, 2) * residual[2];
-  return y;
+  Eigen::Vector3d correction;
+  for (int i = 0; i < 3; ++i) correction[i] = (x(i, 0) * residual[0] + x(i, 1) * residual[1]) + x(i, 2) * residual[2];
+  // Renormalised: the correction is y₀'s error, which is not small when the fast object ray
+  // cancelled (a world origin 10⁶ from a 10⁻³ object: 10⁻⁷ of the object's size), and the
+  // Newton step needs hi within u of the point (its slope is taken at hi, and the residual's
+  // Dot2 drops lo²).
+  return two_sum(y0, correction);
 }
 
 /// A face or cap side·p_axis = height under an identity or translation transform: the exact
