@@ -44,8 +44,8 @@ namespace detail {
 /// y = A⁻¹·d for a pair d, by the kernel's inverse X and one step of residual refinement
 /// against A itself: y₀ = fl(X·d_hi); r = d − A·y₀ formed as if in twice the working
 /// precision (Dot2 of Ogita, Rump & Oishi 2005: every product by TwoProd, the partial sums by
-/// TwoSum, pairwise, the errors gathered); y = y₀ + X·r, returned as the unevaluated pair (y₀, X·r),
-/// not renormalised (|X·r| is about ρ·|y₀|: `renormalised` makes hi the nearest double). X's
+/// TwoSum, pairwise, the errors gathered); y = y₀ + X·r, returned as the unevaluated pair
+/// (y₀, X·r), not renormalised (|X·r| is about ρ·|y₀|: `renormalised` makes hi the nearest double). X's
 /// relative error ρ (about κ·u) leaves y with a relative error of about ρ² + κ·u² (Higham,
 /// "Accuracy and Stability of Numerical Algorithms", §12.1): the error of the double M⁻¹
 /// does not reach t.
