@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <optional>
 
 #include "check.hpp"
 #include "rayform/accurate.hpp"
@@ -20,19 +21,21 @@ namespace {
 /// and a division; the sphere's unnormalised shortcut is within 2.5u of 1 and the test's own
 /// norm adds about 1.5u; an axis normal is exact), and the normal within normal_angle_bound
 /// for an object point off by gamma(8)·(|p| + 1): the refined line's point is within about
-/// u·(|p| + 1), and gamma(8) covers it with the rounding of the gradient. Whether it hit.
-bool require_faithful(const cases::Evaluator& accurate, const cases::Case& c) {
+/// u·(|p| + 1), and gamma(8) covers it with the rounding of the gradient. The hit, if any, and
+/// the exact answer's correctly rounded t in `exact_t`.
+std::optional<Hit> require_faithful(const cases::Evaluator& accurate, const cases::Case& c, double& exact_t) {
   const auto exact = cases::exact_answer(c);
   const auto hit = accurate(c);
   REQUIRE(hit.has_value() == exact.hit.has_value());
-  if (!hit) return false;
+  if (!hit) return hit;
+  exact_t = exact.hit->rounded.t;
   CAPTURE(hit->t, exact.hit->rounded.t);
   REQUIRE(ulp_distance(hit->t, exact.hit->rounded.t) <= 1);
   REQUIRE(std::abs(hit->normal.norm() - 1) <= 4 * unit_roundoff<double>);
   const double point_error = gamma(8) * (hit->object_point.norm() + 1);
   REQUIRE(*cases::compare(hit, exact).normal_radians <=
           testing::normal_angle_bound(c.transform, *hit, c.shape, point_error));
-  return true;
+  return hit;
 }
 
 }  // namespace
@@ -53,7 +56,8 @@ TEST_CASE("Accurate, faithful t and near-exact normals on every primitive's well
         const cases::Case& c = suite[i];
         CAPTURE(family, shape, seed, i, c.transform.world_from_object(), c.ray.origin.transpose(),
                 c.ray.direction.transpose());
-        hits += require_faithful(accurate, c);
+        double exact_t = 0;
+        hits += require_faithful(accurate, c, exact_t).has_value();
       }
       CHECK(hits >= 100);  // coverage only: every family aims at least half its rays inside
     }
@@ -79,15 +83,16 @@ TEST_CASE("Accurate, identity and translation transforms: the shortcuts stay fai
         const Eigen::Vector3d offset = m.world_from_object().topRightCorner<3, 1>();
         const cases::Case c{benign.id, benign.shape, m, Ray{object_ray.origin + offset, object_ray.direction}};
         CAPTURE(shape, c.id.dump(), to_string(m.kind()), c.ray.origin.transpose(), c.ray.direction.transpose());
-        if (!require_faithful(accurate, c)) continue;
+        double exact_t = 0;
+        const std::optional<Hit> hit = require_faithful(accurate, c, exact_t);
+        if (!hit) continue;
         ++hits;
         // A face's or cap's t is rounded once from within about u² of the exact t: correctly
         // rounded unless the exact t lies within about 2^-52 ulp of a midpoint, which random
         // rays do not meet. An axis normal (two exact zeros) marks a face hit.
-        const auto hit = accurate(c);
         if ((hit->normal.array() == 0).count() == 2) {
           ++face_hits;
-          REQUIRE(hit->t == cases::exact_answer(c).hit->rounded.t);
+          REQUIRE(hit->t == exact_t);
         }
       }
     }

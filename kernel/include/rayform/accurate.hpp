@@ -393,7 +393,8 @@ template <class Shape>
 
 /// The object point A⁻¹·((o − c) + t·d) of the world ray's point at t, as pairs. Identity and
 /// translation: o − c exactly (TwoSum), then t·d added by add_scaled (about u² of the terms'
-/// size). Otherwise one step of residual refinement from the fast kernel's object point y₀:
+/// size). Otherwise one step of residual refinement from the fast kernel's object point
+/// y₀ = õ + t·ṽ on `object_ray`:
 /// r = (o − c) + t·d − A·y₀ by Dot2 over its six terms per row (o_i − c_i first, an exact
 /// TwoSum, so a far translation costs nothing; t·d_i and each A_ij·y₀_j by TwoProd; the hi
 /// parts summed pairwise by TwoSum, three deep rather than five, every error gathered), then
@@ -403,13 +404,16 @@ template <class Shape>
 /// object are far from the world's origin: 10⁻⁷ of a 10⁻³ object 10⁶ away), so y is within
 /// about u² of that scale. One sum instead of forming the world point as a pair and then
 /// solving (measured in `rayform bench`, see docs/performance.md).
-RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray, double t, const Eigen::Vector3d& y0) {
+RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray, double t, const Ray& object_ray) {
   if (m.kind() == TransformKind::identity) return add_scaled(ray.origin, t, ray.direction);
   const Eigen::Matrix4d& f = m.world_from_object();
   if (m.kind() == TransformKind::translation) {
     const Vector3Pair offset = two_sum(ray.origin, Eigen::Vector3d(-f(0, 3), -f(1, 3), -f(2, 3)));
     return add_scaled(offset, t, ray.direction);
   }
+  // y₀ from the object ray itself, not the fast hit's point: the box writes that point with a
+  // variable index, and reading it back cost its rigid row 3 ns (rayform bench).
+  const Eigen::Vector3d y0 = at(object_ray, t);
   Eigen::Vector3d residual;
   for (int i = 0; i < 3; ++i) {
     const DoubleDouble offset = two_sum(ray.origin[i], -f(i, 3));
@@ -494,7 +498,7 @@ std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray
     }
     return detail::face_hit_by_division(instance, ray, *found);
   }
-  return detail::refined_hit(instance, ray, *found, detail::object_point_pair(m, ray, found->hit.t, at(r, found->hit.t)),
+  return detail::refined_hit(instance, ray, *found, detail::object_point_pair(m, ray, found->hit.t, r),
                              {r.direction, Eigen::Vector3d::Zero()}, 0);
 }
 
