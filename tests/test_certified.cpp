@@ -196,7 +196,7 @@ TEST_CASE("Certified, the plane's and the disk's static filter: right decisions,
 TEST_CASE("Certified, the box's, cylinder's and cone's static filters: right decisions, enclosures that hold",
           "[certified][reference]") {
   // The counts only check coverage (decided on 8 families x 1000 cases: box 5627, cylinder
-  // 5210, cone 5473 when written): both outcomes reached, every benign case decided.
+  // 5643, cone 5578 when last measured): both outcomes reached, every benign case decided.
   for (const FilterCounts& n : {check_static_filter<Box>(1000, 20261212),
                                 check_static_filter<Cylinder>(1000, 20261212),
                                 check_static_filter<Cone>(1000, 20261212)}) {

@@ -297,49 +297,27 @@ RAYFORM_INLINE StaticFilter box_static_filter(const Ray& r, double ro, double rv
   return out;
 }
 
-/// The bound on a point coordinate p̃_i = fl(t̃·ṽ_i + õ_i) (one FMA, as `at` and
-/// point_on_plane compute it) against the exact ray's at the exact t, when |t̃ − t*| ≤ e:
-/// r_o + |t̃|·r_v + e·(|ṽ_i| + r_v) + u·(|p̃_i| + |t̃·ṽ_i|) (the second u-term for builds
-/// without FMA, where the product rounds too), as in planar_static_filter.
-RAYFORM_INLINE double point_error(double p, double t, double v, double e, double ro, double rv) {
-  const double at_ = std::abs(t);
-  return k_filter_safety *
-         (ro + at_ * rv + e * (std::abs(v) + rv) + k_filter_u * (std::abs(p) + at_ * std::abs(v)) + k_filter_tiny);
+/// A crossing of the exact line with one boundary, as the kernel computes it: t̃ and a bound
+/// e ≥ |t̃ − t*| on the exact t*. ±∞ with e = 0 stands for "none on that side".
+struct BoundedCrossing {
+  double t = 0, e = 0;
+};
+
+/// Of two crossings a and b, which one the exact max(a*, b*) (take_max) or min(a*, b*) is: 0
+/// for a, 1 for b, −1 when their enclosures overlap and the exact order is not known.
+RAYFORM_INLINE int decided_extreme(BoundedCrossing a, BoundedCrossing b, bool take_max) {
+  if (down(a.t - a.e) > up(b.t + b.e)) return take_max ? 0 : 1;  // a* > b*
+  if (down(b.t - b.e) > up(a.t + a.e)) return take_max ? 1 : 0;  // b* > a*
+  return -1;
 }
 
-/// Whether the exact x² + y² ≤ 1 for a point whose x and y are within ex, ey of (x̃, ỹ):
-/// decided as in planar_static_filter (rounded sums compare correctly with these strict tests).
-RAYFORM_INLINE Placement in_unit_disk_filter(double x, double y, double ex, double ey) {
-  const double sum = x * x + y * y;
-  const double e_sum = k_filter_safety * ((2 * std::abs(x) + ex) * ex + (2 * std::abs(y) + ey) * ey +
-                                          3 * k_filter_u * sum + k_filter_tiny);
-  if (sum + e_sum < 1) return Placement::inside;
-  if (sum - e_sum > 1) return Placement::outside;
-  return Placement::undecided;
-}
-
-/// Records a candidate the kernel keeps (NearestHit::keep) as the filter's hit so far.
-RAYFORM_INLINE void keep_hit(StaticFilter& out, bool& have, double t, double e, const Eigen::Vector3d& p,
-                             const Eigen::Vector3d& normal) {
-  have = true;
-  out.t = t;
-  out.error = e;
-  out.point = p;
-  out.normal = normal;
-}
-
-/// The side of the cylinder or the cone: the kernel's quadratic_roots(ã, b̃, c̃, D̃), for D̃ > E_D
-/// and |ã| ≥ 2E_a (the caller's checks), and its root loop (Cylinder/Cone::intersect: the near
-/// root, then the far one, each kept when NearestHit accepts it and its point has −1 ≤ p_z ≤ 1).
-/// Bounds as the sphere's: √D̃ within E_s = E_D·(1 + u)/√D̃ + 2u·√D̃, q̃ = −(b̃ + σ√D̃) within
-/// E_q = E_b + E_s + 2u·|q̃| (|q̃| ≥ 2E_q keeps its sign), the roots q̃/ã and c̃/q̃ by
-/// quotient_error; their order must be decided (their enclosures apart), as the kernel orders
-/// them by value; each root's placement by `place` and its height by point_error. Keeps the
-/// side's hit in `out` (its normal from `normal(p)`); false when a decision is too close to take.
-template <class Normal>
-RAYFORM_INLINE bool side_filter(const Ray& r, double ro, double rv, double a, double b, double c, double discriminant,
-                                double e_a, double e_b, double e_c, double e_d, Normal normal, StaticFilter& out,
-                                bool& have) {
+/// The kernel's quadratic_roots(ã, b̃, c̃, D̃) with a bound on each, for D̃ > E_D and |ã| ≥ 2E_a
+/// (the caller's checks), as the sphere's: √D̃ within E_s = E_D·(1 + u)/√D̃ + 2u·√D̃,
+/// q̃ = −(b̃ + σ√D̃) within E_q = E_b + E_s + 2u·|q̃| (|q̃| ≥ 2E_q keeps its sign), the roots q̃/ã
+/// and c̃/q̃ by quotient_error. Their order must be decided (their enclosures apart), as the
+/// kernel orders them by value, and both finite. False otherwise.
+RAYFORM_INLINE bool bounded_roots(double a, double b, double c, double discriminant, double e_a, double e_b,
+                                  double e_c, double e_d, BoundedCrossing& near, BoundedCrossing& far) {
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   const double root = std::sqrt(discriminant);
   const double q = -(b + std::copysign(root, b));
@@ -350,69 +328,143 @@ RAYFORM_INLINE bool side_filter(const Ray& r, double ro, double rv, double a, do
   const double r0 = q / a, r1 = c / q;
   const double e0 = quotient_error(r0, e_q, a, e_a), e1 = quotient_error(r1, e_c, q, e_q);
   const bool first = r0 < r1;  // the kernel's order
-  const double e_near = first ? e0 : e1, e_far = first ? e1 : e0;
-  if (!(up(roots.near + e_near) < down(roots.far - e_far))) return false;  // the exact order too
-  for (const auto& [t, e] : {std::pair{roots.near, e_near}, std::pair{roots.far, e_far}}) {
-    const Placement placement = place(t, e, r);
-    if (placement == Placement::undecided) return false;
-    if (placement == Placement::outside) continue;
-    const Eigen::Vector3d p = at(r, t);
-    const double e_z = point_error(p.z(), t, r.direction.z(), e, ro, rv);
-    if (down(p.z() - e_z) >= -1 && up(p.z() + e_z) <= 1) {
-      keep_hit(out, have, t, e, p, normal(p));
-      return true;  // the near root, if it counts, is nearer than the far one
-    }
-    if (!(up(p.z() + e_z) < -1 || down(p.z() - e_z) > 1)) return false;  // near a rim or the apex
-  }
-  return true;
+  near = {roots.near, first ? e0 : e1};
+  far = {roots.far, first ? e1 : e0};
+  return up(near.t + near.e) < down(far.t - far.e) && std::abs(near.t) < k_infinity &&
+         std::abs(far.t) < k_infinity && far.e < k_infinity;  // the exact order too; no overflow
 }
 
-/// A cap z = height (x² + y² ≤ 1) after the side, as Cylinder::intersect and Cone::intersect
-/// test it: its crossing (height − õ_z)/ṽ_z bounded as the box's, against t_min and the hit
-/// kept so far (`out`, if `have`; outward-rounded), then the disk test. Keeps the cap's hit in
-/// `out` when it wins; false when a decision is too close to take.
-RAYFORM_INLINE bool cap_filter(const Ray& r, double ro, double rv, double height, StaticFilter& out, bool& have) {
+/// The interval on which the exact line lies in the slab −1 ≤ z ≤ 1: `in` and `out` as the
+/// kernel computes the crossings of z = −1 and z = 1 (plane_crossing), with the box's bounds
+/// (box_static_filter): each is fl(fl(±1 − õ_z)/ṽ_z), whose numerator is within
+/// u·|fl(±1 − õ_z)| + r_o of ±1 − o_z, bounded by quotient_error, and |ṽ_z| ≥ 2r_v fixes the
+/// exact v_z's sign, so which one enters. An exactly zero v_z (r_v = 0) makes the slab all of t
+/// when |õ_z| + r_o < 1 and empty when |õ_z| − r_o > 1 (outward-rounded); anything between,
+/// an overflowed crossing or a bound that is not finite is undecided.
+enum class SpanOutcome { empty, undecided, found };
+struct SlabSpan {
+  SpanOutcome outcome = SpanOutcome::undecided;
+  BoundedCrossing in{-k_infinity, 0}, out{k_infinity, 0};
+  double in_height = -1;  ///< the plane `in` crosses (`out` crosses the other)
+};
+RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  const Eigen::Vector3d& o = r.origin;
   const Eigen::Vector3d& v = r.direction;
-  if (v.z() == 0 && rv == 0) return true;  // exactly parallel: no crossing
-  if (!(std::abs(v.z()) >= 2 * rv) || v.z() == 0) return false;
-  const double numerator = height - r.origin.z();
-  const double t = plane_crossing(r, height);
-  const double e = quotient_error(t, safety * (u * std::abs(numerator) + ro + tiny), v.z(), rv);
-  if (!(std::abs(t) < k_infinity && e < k_infinity)) return false;
-  if (down(t - e) > r.t_min && (have ? up(t + e) < down(out.t - out.error) : t + e < r.t_max)) {
-    const Eigen::Vector3d p = point_on_plane(r, t, height);
-    const Placement disk = in_unit_disk_filter(p.x(), p.y(), point_error(p.x(), t, v.x(), e, ro, rv),
-                                               point_error(p.y(), t, v.y(), e, ro, rv));
-    if (disk == Placement::undecided) return false;
-    if (disk == Placement::inside) keep_hit(out, have, t, e, p, Eigen::Vector3d(0, 0, height));
-    return true;
+  SlabSpan span;
+  if (v.z() == 0 && rv == 0) {
+    const double magnitude = std::abs(o.z());
+    if (down(magnitude - ro) > 1) {
+      span.outcome = SpanOutcome::empty;  // a line parallel to the planes, outside the slab
+    } else if (up(magnitude + ro) < 1) {
+      span.outcome = SpanOutcome::found;  // inside it: all of t
+    }
+    return span;
   }
-  // Not accepted, if decidedly so: at or before t_min, or at or after t_max or the hit kept.
-  return up(t + e) <= r.t_min || (have ? down(t - e) >= up(out.t + out.error) : down(t - e) >= r.t_max);
+  if (!(std::abs(v.z()) >= 2 * rv) || v.z() == 0) return span;
+  const double low = plane_crossing(r, -1.0), high = plane_crossing(r, 1.0);
+  const double e_low = quotient_error(low, safety * (u * std::abs(-1 - o.z()) + ro + tiny), v.z(), rv);
+  const double e_high = quotient_error(high, safety * (u * std::abs(1 - o.z()) + ro + tiny), v.z(), rv);
+  if (!(std::abs(low) < k_infinity && std::abs(high) < k_infinity && e_low < k_infinity && e_high < k_infinity)) {
+    return span;
+  }
+  span.outcome = SpanOutcome::found;
+  if (v.z() > 0) {
+    span.in = {low, e_low};
+    span.out = {high, e_high};
+  } else {
+    span.in = {high, e_high};
+    span.out = {low, e_low};
+    span.in_height = 1;
+  }
+  return span;
 }
 
-/// The cylinder's static filter, on the fast kernel's own arithmetic (Cylinder::intersect: the
-/// side's roots, then the caps, each candidate kept when NearestHit accepts it). Every decision
-/// the kernel takes is taken on the exact object ray too, or the case is undecided:
-/// - the side's quadratic in x, y is the sphere's in two dimensions, with the same bounds over
+/// The answer for a convex primitive that is a quadric's solid cut by the slab −1 ≤ z ≤ 1,
+/// from the exact line's interval in the quadric's solid, [side_in, side_out], and in the slab
+/// (`slab`). The line meets the primitive on their intersection, whose ends are its only
+/// surface crossings: entry = max(side_in*, slab_in*) and exit = min(side_out*, slab_out*),
+/// when entry < exit (a side root outside the slab, or a plane crossing outside the side's
+/// interval, is not on the surface: the kernels' height and in-disk tests say the same).
+/// - An end's part (side or plane) is decided when its two candidates' enclosures are apart,
+///   and the end is then that candidate with its own bound; otherwise the larger (smaller) of
+///   the two with the larger bound (|max a_i − max b_i| ≤ max |a_i − b_i|), good for deciding
+///   emptiness but not for a hit.
+/// - The entry above the exit by more than their bounds is a decided miss; otherwise they must
+///   be apart by more than their bounds (not near a rim), and then the entry is the hit if it
+///   is placed inside (t_min, t_max), else the exit if that is, else it is a miss: the nearest
+///   surface crossing in the open interval, which the kernels' NearestHit keeps. The end
+///   answered must have its part decided, and be a surface: `top` says whether the plane z = 1
+///   is one (the cylinder's cap; the cone's apex plane meets its solid in one point only).
+/// The hit is the kernel's: t̃ the double it computes for that part (QuadraticRoots,
+/// plane_crossing), its point (at, point_on_plane) and its object normal (`side_normal(p)`,
+/// or ±z).
+template <class SideNormal>
+RAYFORM_INLINE StaticFilter span_filter(const Ray& r, BoundedCrossing side_in, BoundedCrossing side_out,
+                                        const SlabSpan& slab, bool top, SideNormal side_normal) {
+  using Outcome = StaticFilter::Outcome;
+  StaticFilter out;
+  // An end's part: 0 the side, 1 the plane, −1 not known.
+  const int in_part = decided_extreme(side_in, slab.in, true);
+  const int out_part = decided_extreme(side_out, slab.out, false);
+  const auto end = [](int part, BoundedCrossing side, BoundedCrossing plane, double t) RAYFORM_INLINE_LAMBDA {
+    return part == 0 ? side : part == 1 ? plane : BoundedCrossing{t, std::max(side.e, plane.e)};
+  };
+  const BoundedCrossing entry = end(in_part, side_in, slab.in, std::max(side_in.t, slab.in.t));
+  const BoundedCrossing exit = end(out_part, side_out, slab.out, std::min(side_out.t, slab.out.t));
+  if (down(entry.t - entry.e) > up(exit.t + exit.e)) {
+    out.outcome = Outcome::miss;  // the exact line misses the closed solid
+    return out;
+  }
+  if (!(up(entry.t + entry.e) < down(exit.t - exit.e))) return out;  // near a rim or the apex
+  BoundedCrossing hit = entry;
+  int part = in_part;
+  double height = slab.in_height;
+  Placement placement = place(entry.t, entry.e, r);
+  if (placement == Placement::outside) {
+    hit = exit;
+    part = out_part;
+    height = -slab.in_height;
+    placement = place(exit.t, exit.e, r);
+  }
+  if (placement == Placement::outside) {
+    out.outcome = Outcome::miss;  // both exact crossings outside (t_min, t_max)
+    return out;
+  }
+  // (The cone's apex plane as the answer would contradict D* > 0, which keeps the line off the
+  // apex; the test is a guard, not a case the bounds produce.)
+  if (placement == Placement::undecided || part < 0 || (part == 1 && height > 0 && !top)) return out;
+  out.outcome = Outcome::hit;
+  out.t = hit.t;
+  out.error = hit.e;
+  if (part == 0) {
+    out.point = at(r, hit.t);
+    out.normal = side_normal(out.point);
+  } else {
+    out.point = point_on_plane(r, hit.t, height);
+    out.normal = Eigen::Vector3d(0, 0, height);
+  }
+  return out;
+}
+
+/// The cylinder's static filter: the solid x² + y² ≤ 1 cut by the slab (span_filter).
+/// - The side's quadratic in x, y is the sphere's in two dimensions, with the same bounds over
 ///   the xy 1-norms n_o, n_v: E_a = (2n_v + d_v)·d_v + 3u·ã, E_b = d_o·n_v + (n_o + d_o)·d_v +
 ///   3u·n_o·n_v, E_c = (2n_o + d_o)·d_o + 4u·(n_o² + 1), E_D = E_a-input + (2n_o·n_v + Δw)·Δw +
 ///   8u·(n_v² + (n_o·n_v)²) (ã two products and a sum, the cross product two and a difference,
-///   its square one more, the subtraction one: within gamma(6) of n_v² + (n_o·n_v)²);
-///   ã = 0 is decided only for an exact zero v_xy (r_v = 0); D̃ > E_D gives two distinct
-///   roots q̃/ã and c̃/q̃ (q̃ = −(b̃ + σ√D̃), E_q = E_b + E_s + 2u·|q̃|), whose order must be
-///   decided (their enclosures apart) as the kernel orders them by value;
-/// - the roots and their loop by side_filter (|p_z| ≤ 1 is −1 ≤ p_z ≤ 1);
-/// - each cap by cap_filter.
+///   its square one more, the subtraction one: within gamma(6) of n_v² + (n_o·n_v)²).
+/// - D̃ < −E_D is a decided miss: a line that misses the infinite cylinder misses the caps,
+///   which lie inside it. D̃ > E_D with ã ≥ 2E_a gives the solid's interval between the two
+///   roots (bounded_roots). An exactly zero v_xy (ã = 0, r_v = 0) gives all of t or nothing,
+///   by the sign of c̃ against E_c. Anything else is undecided.
+/// - The caps are the slab's planes (slab_span), both surfaces.
 RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, double rv) {
   using Outcome = StaticFilter::Outcome;
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   StaticFilter out;
   const Eigen::Vector3d& o = r.origin;
   const Eigen::Vector3d& v = r.direction;
-  bool have = false;  // whether `out` holds a kept hit
-  // The side.
+  BoundedCrossing side_in{-k_infinity, 0}, side_out{k_infinity, 0};
   const double a = v.x() * v.x() + v.y() * v.y();
   const double cross = o.x() * v.y() - o.y() * v.x();
   const double discriminant = a - cross * cross;
@@ -422,41 +474,59 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   const double input_a = (2 * n_v + d_v) * d_v;
   const double e_a = safety * (input_a + 3 * u * a + tiny);
   const double e_d = safety * (input_a + (2 * n_ov + dw) * dw + 8 * u * (n_v * n_v + n_ov * n_ov) + tiny);
+  const double c = o.x() * o.x() + o.y() * o.y() - 1;
+  const double e_c = safety * ((2 * n_o + d_o) * d_o + 4 * u * (n_o * n_o + 1) + tiny);
   if (a == 0) {
     if (!(rv == 0 && v.x() == 0 && v.y() == 0)) return out;  // the exact v_xy may be nonzero
-  } else if (!(discriminant < -e_d)) {  // not a decided miss of the side: two real roots, or undecided
+    if (c > e_c) {
+      out.outcome = Outcome::miss;  // a line parallel to the axis, outside the cylinder
+      return out;
+    }
+    if (!(c < -e_c)) return out;  // on or near the side: undecided
+  } else {
+    if (discriminant < -e_d) {
+      out.outcome = Outcome::miss;
+      return out;
+    }
     if (!(discriminant > e_d) || !(a >= 2 * e_a)) return out;  // tangency, or a* near 0
     const double b = o.x() * v.x() + o.y() * v.y();
-    const double c = o.x() * o.x() + o.y() * o.y() - 1;
     const double e_b = safety * (d_o * n_v + (n_o + d_o) * d_v + 3 * u * n_ov + tiny);
-    const double e_c = safety * ((2 * n_o + d_o) * d_o + 4 * u * (n_o * n_o + 1) + tiny);
-    const auto side_normal = [](const Eigen::Vector3d& p) { return Eigen::Vector3d(p.x(), p.y(), 0); };
-    if (!side_filter(r, ro, rv, a, b, c, discriminant, e_a, e_b, e_c, e_d, side_normal, out, have)) return out;
+    if (!bounded_roots(a, b, c, discriminant, e_a, e_b, e_c, e_d, side_in, side_out)) return out;
   }
-  // The caps.
-  for (const double height : {-1.0, 1.0}) {
-    if (!cap_filter(r, ro, rv, height, out, have)) return out;
+  const SlabSpan slab = slab_span(r, ro, rv);
+  if (slab.outcome != SpanOutcome::found) {
+    if (slab.outcome == SpanOutcome::empty) out.outcome = Outcome::miss;
+    return out;
   }
-  out.outcome = have ? Outcome::hit : Outcome::miss;
-  return out;
+  const auto side_normal = [](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA { return Eigen::Vector3d(p.x(), p.y(), 0); };
+  return span_filter(r, side_in, side_out, slab, true, side_normal);
 }
 
-/// The cone's static filter, on the fast kernel's own arithmetic (Cone::intersect). The side
-/// is the cylinder's quadratic for the Lorentz form in (x, y, w), w = (1 − z)/2: õ_w =
-/// fl(1 − õ_z)/2 is within r_o/2 + u·|õ_w| of the exact o_w and ṽ_w = −ṽ_z/2 within r_v/2, so
-/// the bounds take r_o' = max(r_o, that) and r_v' = r_v over the 1-norms of all three
-/// coordinates (the form's signs do not enlarge |Σ ±x_i·y_i| ≤ Σ|x_i|·|y_i|). D̃, a signed sum
-/// of three squared 2x2 minors, is within 3·(2n_o·n_v + Δw)·Δw of the exact D from the inputs
-/// and 24u·(n_o·n_v)² from rounding (each minor gamma(2) of n_o·n_v, its square about 5u of
-/// (n_o·n_v)², the sum and difference 2u of three such terms). ã may be of either sign (0 for a
-/// line parallel to the side): it must be at least 2E_a in magnitude. ã, b̃ and c̃ each round
-/// three products and two sums: gamma(3), taken as 4u of their absolute-value sums. The roots
-/// and their loop are side_filter's, the base is cap_filter at z = −1.
+/// The cone's static filter: the solid x² + y² ≤ w² (w = (1 − z)/2) cut by the slab
+/// (span_filter): inside the slab w ∈ [0, 1], where that is the cone's nappe, and the plane
+/// z = 1 touches the solid only at the apex, so it is not a surface.
+/// - The side is the cylinder's quadratic for the Lorentz form in (x, y, w): õ_w = fl(1 − õ_z)/2
+///   is within r_o/2 + u·|õ_w| of the exact o_w and ṽ_w = −ṽ_z/2 within r_v/2, so the bounds
+///   take r_o' = max(r_o, that) and r_v' = r_v over the 1-norms of all three coordinates (the
+///   form's signs do not enlarge |Σ ±x_i·y_i| ≤ Σ|x_i|·|y_i|). D̃, a signed sum of three squared
+///   2x2 minors, is within 3·(2n_o·n_v + Δw)·Δw of the exact D from the inputs and
+///   24u·(n_o·n_v)² from rounding (each minor gamma(2) of n_o·n_v, its square about 5u of
+///   (n_o·n_v)², the sum and difference 2u of three such terms). ã, b̃ and c̃ each round three
+///   products and two sums: gamma(3), taken as 4u of their absolute-value sums.
+/// - D̃ < −E_D is a decided miss: no real root means the quadric's value keeps one sign along
+///   the line, and it cannot be negative throughout (where the line crosses w = 0 it is
+///   x² + y² ≥ 0; a line with v_w = 0 has a = |v_xy|² ≥ 0), so the line misses the double
+///   cone, and the base, inside it, too.
+/// - D̃ > E_D and |ã| ≥ 2E_a: two distinct roots t₁ < t₂ (bounded_roots). For a > 0 the solid's
+///   interval is [t₁, t₂] (in one nappe; the wrong one is outside the slab). For a < 0 the
+///   double cone holds (−∞, t₁] and [t₂, ∞), one piece in each nappe, and the nappe of w > 0
+///   is the one w grows toward: [t₂, ∞) for v_w > 0 (v_z < 0), (−∞, t₁] for v_z > 0 (ṽ_z's
+///   sign is v_z's when |ṽ_z| ≥ 2r_v, which slab_span needs too). Anything else (a line
+///   nearly parallel to a generator, or tangency) is undecided.
 RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double rv) {
   using Outcome = StaticFilter::Outcome;
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   StaticFilter out;
-  bool have = false;
   const Eigen::Vector3d& o = r.origin;
   const Eigen::Vector3d& v = r.direction;
   const double ow = (1 - o.z()) / 2, vw = -v.z() / 2;
@@ -473,22 +543,39 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
   const double d_o = 2 * ro3, d_v = 2 * rv3, n_ov = n_o * n_v;
   const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
   const double e_d = safety * (3 * (2 * n_ov + dw) * dw + 24 * u * n_ov * n_ov + tiny);
-  if (discriminant > e_d) {
-    const double a = v.x() * v.x() + v.y() * v.y() - vw * vw;
-    const double b = o.x() * v.x() + o.y() * v.y() - ow * vw;
-    const double c = o.x() * o.x() + o.y() * o.y() - ow * ow;
-    const double e_a = safety * ((2 * n_v + d_v) * d_v + 4 * u * n_v * n_v + tiny);
-    const double e_b = safety * (d_o * n_v + (n_o + d_o) * d_v + 4 * u * n_ov + tiny);
-    const double e_c = safety * ((2 * n_o + d_o) * d_o + 4 * u * n_o * n_o + tiny);
-    if (!(std::abs(a) >= 2 * e_a)) return out;  // a line nearly parallel to the side
-    const auto side_normal = [](const Eigen::Vector3d& p) { return Cone::side_normal(p); };
-    if (!side_filter(r, ro, rv, a, b, c, discriminant, e_a, e_b, e_c, e_d, side_normal, out, have)) return out;
-  } else if (!(discriminant < -e_d)) {
-    return out;  // tangency (or NaN): undecided
+  if (discriminant < -e_d) {
+    out.outcome = Outcome::miss;
+    return out;
   }
-  if (!cap_filter(r, ro, rv, -1.0, out, have)) return out;
-  out.outcome = have ? Outcome::hit : Outcome::miss;
-  return out;
+  if (!(discriminant > e_d)) return out;  // tangency (or NaN): undecided
+  const double a = v.x() * v.x() + v.y() * v.y() - vw * vw;
+  const double b = o.x() * v.x() + o.y() * v.y() - ow * vw;
+  const double c = o.x() * o.x() + o.y() * o.y() - ow * ow;
+  const double e_a = safety * ((2 * n_v + d_v) * d_v + 4 * u * n_v * n_v + tiny);
+  const double e_b = safety * (d_o * n_v + (n_o + d_o) * d_v + 4 * u * n_ov + tiny);
+  const double e_c = safety * ((2 * n_o + d_o) * d_o + 4 * u * n_o * n_o + tiny);
+  if (!(std::abs(a) >= 2 * e_a)) return out;  // a line nearly parallel to the side
+  BoundedCrossing near, far;
+  if (!bounded_roots(a, b, c, discriminant, e_a, e_b, e_c, e_d, near, far)) return out;
+  const SlabSpan slab = slab_span(r, ro, rv);
+  if (slab.outcome != SpanOutcome::found) {
+    if (slab.outcome == SpanOutcome::empty) out.outcome = Outcome::miss;
+    return out;
+  }
+  BoundedCrossing side_in = near, side_out = far;
+  if (a < 0) {
+    // ṽ_z ≠ 0 with |ṽ_z| ≥ 2r_v here: slab_span found the slab's interval, and its other way,
+    // ṽ_z = r_v = 0, would make ã = |ṽ_xy|² ≥ 0.
+    if (v.z() < 0) {
+      side_in = far;
+      side_out = {k_infinity, 0};
+    } else {
+      side_in = {-k_infinity, 0};
+      side_out = near;
+    }
+  }
+  const auto side_normal = [](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA { return Cone::side_normal(p); };
+  return span_filter(r, side_in, side_out, slab, false, side_normal);
 }
 
 /// The mesh's static filter, on the fast kernel's own arithmetic (Mesh::nearest_face: the
