@@ -20,41 +20,48 @@ struct FilterCounts {
   long decided = 0, hits = 0, misses = 0, benign = 0, benign_decided = 0;
 };
 
-/// Runs a shape's static filter alone (`detail::static_filter`) on `count` cases of every
-/// family of `Shape` and requires what it decides to be right: hit/miss as the reference's,
-/// the enclosure [t − E, t + E] around the exact t, and a decided hit the fast kernel's own
-/// (t and object point). Returns the counts, for each test's coverage checks.
+/// Runs a shape's static filter alone (`detail::static_filter`) on one case and requires what
+/// it decides to be right: hit/miss as the reference's, the enclosure [t − E, t + E] around
+/// the exact t, and a decided hit the fast kernel's own (t and object point).
+template <class Shape>
+void check_filter_case(const cases::Case& c, bool benign, FilterCounts& n) {
+  const Transform& m = c.transform;
+  const ObjectRayBound bound = object_ray_bound(m);
+  if (!bound.valid) return;
+  const Ray object_ray = to_object_space(m, c.ray);
+  const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
+  const Shape& shape = std::get<Shape>(c.shape);
+  const detail::StaticFilter f = detail::static_filter(shape, object_ray, r.origin, r.direction);
+  if (benign) ++n.benign;
+  if (f.outcome == detail::StaticFilter::Outcome::undecided) return;
+  ++n.decided;
+  if (benign) ++n.benign_decided;
+  const auto exact = cases::exact_answer(c);
+  CAPTURE(Shape::name, c.id, f.t, f.error);
+  REQUIRE((f.outcome == detail::StaticFilter::Outcome::hit) == exact.hit.has_value());
+  if (!exact.hit) {
+    ++n.misses;
+    return;
+  }
+  ++n.hits;
+  REQUIRE(f.t - f.error <= exact.hit->t_floor);
+  REQUIRE(f.t + f.error >= exact.hit->t_ceil);
+  const std::optional<Hit> fast = intersect(Instance{shape, m}, c.ray);
+  REQUIRE(fast.has_value());
+  REQUIRE(fast->t == f.t);
+  REQUIRE(fast->object_point == f.point);
+  REQUIRE(fast->normal == normal_to_world(m, f.normal));  // the same part (the mesh: face)
+}
+
+/// check_filter_case on `count` cases of every family of `Shape`. Returns the counts, for each
+/// test's coverage checks.
 template <class Shape>
 FilterCounts check_static_filter(std::size_t count, std::uint64_t seed) {
   FilterCounts n;
   for (const std::string& family : cases::suite_names()) {
     for (const cases::Case& c : cases::suite_cases(family, Shape::name, count, seed)) {
-      const Transform& m = c.transform;
-      const ObjectRayBound bound = object_ray_bound(m);
-      if (!bound.valid) continue;
-      const Ray object_ray = to_object_space(m, c.ray);
-      const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
-      const Shape& shape = std::get<Shape>(c.shape);
-      const detail::StaticFilter f = detail::static_filter(shape, object_ray, r.origin, r.direction);
-      if (family == "benign") ++n.benign;
-      if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
-      ++n.decided;
-      if (family == "benign") ++n.benign_decided;
-      const auto exact = cases::exact_answer(c);
-      CAPTURE(Shape::name, family, c.id, f.t, f.error);
-      REQUIRE((f.outcome == detail::StaticFilter::Outcome::hit) == exact.hit.has_value());
-      if (!exact.hit) {
-        ++n.misses;
-        continue;
-      }
-      ++n.hits;
-      REQUIRE(f.t - f.error <= exact.hit->t_floor);
-      REQUIRE(f.t + f.error >= exact.hit->t_ceil);
-      const std::optional<Hit> fast = intersect(Instance{shape, m}, c.ray);
-      REQUIRE(fast.has_value());
-      REQUIRE(fast->t == f.t);
-      REQUIRE(fast->object_point == f.point);
-      REQUIRE(fast->normal == normal_to_world(m, f.normal));  // the same part (the mesh: face)
+      CAPTURE(family);
+      check_filter_case<Shape>(c, family == "benign", n);
     }
   }
   return n;
@@ -191,6 +198,33 @@ TEST_CASE("Certified, the plane's and the disk's static filter: right decisions,
     CHECK(n.decided > 4000);
     CHECK(n.benign_decided >= n.benign - 1);
   }
+}
+
+TEST_CASE("Certified, the disk's rim test carries the error of the object ray", "[certified][reference]") {
+  // Rays aimed from 10² to 10⁵ away at points within 10⁻¹⁰ of the rim of a rotated, scaled and
+  // moved disk. The fast kernel's object ray is then off by about u·‖o‖·‖X‖, more than the rim
+  // test's own roundings, so the filter must widen its bound by the object ray's radii (the
+  // input terms) to decide these rightly.
+  std::mt19937_64 rng(20261213);
+  std::uniform_real_distribution<double> unit(-1, 1), angle(0, 360);
+  FilterCounts n;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d scale(std::exp2(3 * unit(rng)), std::exp2(3 * unit(rng)), std::exp2(3 * unit(rng)));
+    const Transform m = Transform::translate(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 100) *
+                        Transform::rotate_z(angle(rng)) * Transform::rotate_y(angle(rng)) *
+                        Transform::rotate_x(angle(rng)) * Transform::scale(scale);
+    const double phi = angle(rng) * M_PI / 180, rim = 1 + std::ldexp(unit(rng), -30 - static_cast<int>(20 * (unit(rng) + 1) / 2));
+    const Eigen::Vector4d target = m.world_from_object() * Eigen::Vector4d(rim * std::cos(phi), rim * std::sin(phi), 0, 1);
+    Eigen::Vector3d d(unit(rng), unit(rng), unit(rng));
+    d.normalize();
+    const double distance = std::exp2(6.6 + 10 * (unit(rng) + 1) / 2);
+    const cases::Case c{nlohmann::json(i), Disk{}, m, Ray{target.head<3>() - distance * d, d}};
+    CAPTURE(i, m.world_from_object(), c.ray.origin.transpose(), c.ray.direction.transpose());
+    check_filter_case<Disk>(c, false, n);
+  }
+  // Coverage only: both outcomes reached among the decided cases.
+  CHECK(n.hits > 100);
+  CHECK(n.misses > 100);
 }
 
 TEST_CASE("Certified, the box's, cylinder's and cone's static filters: right decisions, enclosures that hold",

@@ -164,13 +164,14 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
 /// The plane's and the disk's static filter: the fast kernel's t = −õ_z/ṽ_z (plane_crossing)
 /// with E_t = (r_o + |t̃|·r_v)/(|ṽ_z| − r_v) + 2u·|t̃| (a quotient as in the sphere's filter,
 /// |ṽ_z| ≥ 2r_v so that the exact v_z has ṽ_z's sign and 1/(|ṽ_z| − r_v) ≤ 2·reciprocal_bound);
-/// a zero ṽ_z with r_v = 0 is an exact parallel ray (a decided miss). For the disk, the point's
-/// x and y (one FMA each) are within E_p = r_o + |t̃|·r_v + E_t·(|ṽ_i| + r_v) + u·(|p̃_i| + |t̃·ṽ_i|)
-/// (the second u-term for builds without FMA, where the product rounds too) of the
-/// exact point's, so x² + y² is within Σ(2|p̃_i| + E_p)·E_p + 3u·(p̃_x² + p̃_y²): decided inside
-/// the closed disk when the sum plus that is below 1, outside when the sum minus it is above
-/// (rounded sums compare correctly with the strict tests: rounding is monotone and 1 is a
-/// double). Same safety factor and subnormal term as the sphere's.
+/// a zero ṽ_z with r_v = 0 is an exact parallel ray (a decided miss). For the disk, the exact
+/// point is inside the closed disk iff m_x² + m_y² ≤ v_z², m_i = o_i·v_z − o_z·v_i (the point
+/// times v_z): no division, so this bound does not wait for t̃. Each m̃_i is within
+/// E_i = r_o·(|ṽ_z| + |ṽ_i|) + r_v·(|õ_i| + |õ_z|) + 2r_o·r_v + 2u·(|fl(õ_i·ṽ_z)| + |fl(õ_z·ṽ_i)|)
+/// of the exact m_i (the inputs, then gamma(2) of the two products), so m_x² + m_y² − v_z² is
+/// within Σ(2|m̃_i| + E_i)·E_i + (2|ṽ_z| + r_v)·r_v + 3u·(m̃_x² + m̃_y² + ṽ_z²): decided inside
+/// when it is below minus that, outside when above. Same safety factor and subnormal term as
+/// the sphere's.
 template <bool Disk>
 RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double rv) {
   using Outcome = StaticFilter::Outcome;
@@ -189,18 +190,23 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
     if (placement == Placement::outside) out.outcome = Outcome::miss;
     return out;
   }
-  const double at_ = std::abs(t);
   const Eigen::Vector3d p = point_on_plane(r, t, 0.0);
   if constexpr (Disk) {
-    const double ex = safety * (ro + at_ * rv + e * (std::abs(r.direction.x()) + rv) + u * (std::abs(p.x()) + at_ * std::abs(r.direction.x())) + tiny);
-    const double ey = safety * (ro + at_ * rv + e * (std::abs(r.direction.y()) + rv) + u * (std::abs(p.y()) + at_ * std::abs(r.direction.y())) + tiny);
-    const double sum = p.x() * p.x() + p.y() * p.y();
-    const double e_sum = safety * ((2 * std::abs(p.x()) + ex) * ex + (2 * std::abs(p.y()) + ey) * ey + 3 * u * sum + tiny);
-    if (sum - e_sum > 1) {
+    const Eigen::Vector3d& o = r.origin;
+    const Eigen::Vector3d& v = r.direction;
+    const double xz = o.x() * vz, zx = o.z() * v.x(), yz = o.y() * vz, zy = o.z() * v.y();
+    const double mx = xz - zx, my = yz - zy;
+    const double m = mx * mx + my * my, vv = vz * vz;
+    const double avz = std::abs(vz), aoz = std::abs(o.z()), rr = 2 * ro * rv;
+    const double ex = safety * (ro * (avz + std::abs(v.x())) + rv * (std::abs(o.x()) + aoz) + rr + 2 * u * (std::abs(xz) + std::abs(zx)) + tiny);
+    const double ey = safety * (ro * (avz + std::abs(v.y())) + rv * (std::abs(o.y()) + aoz) + rr + 2 * u * (std::abs(yz) + std::abs(zy)) + tiny);
+    const double e_s = safety * ((2 * std::abs(mx) + ex) * ex + (2 * std::abs(my) + ey) * ey + (2 * avz + rv) * rv + 3 * u * (m + vv) + tiny);
+    const double side = m - vv;  // m_x² + m_y² − v_z²
+    if (side > e_s) {
       out.outcome = Outcome::miss;
       return out;
     }
-    if (!(sum + e_sum < 1)) return out;  // the rim: undecided
+    if (!(side < -e_s)) return out;  // the rim: undecided
   }
   out.outcome = Outcome::hit;
   out.t = t;
