@@ -21,21 +21,24 @@ namespace {
 /// and a division; the sphere's unnormalised shortcut is within 2.5u of 1 and the test's own
 /// norm adds about 1.5u; an axis normal is exact), and the normal within normal_angle_bound
 /// for an object point off by gamma(8)·(|p| + 1): the refined line's point is within about
-/// u·(|p| + 1), and gamma(8) covers it with the rounding of the gradient. The hit, if any, and
-/// the exact answer's correctly rounded t in `exact_t`.
-std::optional<Hit> require_faithful(const cases::Evaluator& accurate, const cases::Case& c, double& exact_t) {
+/// u·(|p| + 1), and gamma(8) covers it with the rounding of the gradient. Returns the hit, if
+/// any, with the exact answer's correctly rounded t.
+struct FaithfulHit {
+  std::optional<Hit> hit;
+  double exact_t = 0;
+};
+FaithfulHit require_faithful(const cases::Evaluator& accurate, const cases::Case& c) {
   const auto exact = cases::exact_answer(c);
   const auto hit = accurate(c);
   REQUIRE(hit.has_value() == exact.hit.has_value());
-  if (!hit) return hit;
-  exact_t = exact.hit->rounded.t;
+  if (!hit) return {};
   CAPTURE(hit->t, exact.hit->rounded.t);
   REQUIRE(ulp_distance(hit->t, exact.hit->rounded.t) <= 1);
   REQUIRE(std::abs(hit->normal.norm() - 1) <= 4 * unit_roundoff<double>);
   const double point_error = gamma(8) * (hit->object_point.norm() + 1);
   REQUIRE(*cases::compare(hit, exact).normal_radians <=
           testing::normal_angle_bound(c.transform, *hit, c.shape, point_error));
-  return hit;
+  return {hit, exact.hit->rounded.t};
 }
 
 }  // namespace
@@ -56,8 +59,7 @@ TEST_CASE("Accurate, faithful t and near-exact normals on every primitive's well
         const cases::Case& c = suite[i];
         CAPTURE(family, shape, seed, i, c.transform.world_from_object(), c.ray.origin.transpose(),
                 c.ray.direction.transpose());
-        double exact_t = 0;
-        hits += require_faithful(accurate, c, exact_t).has_value();
+        hits += require_faithful(accurate, c).hit.has_value();
       }
       CHECK(hits >= 100);  // coverage only: every family aims at least half its rays inside
     }
@@ -83,8 +85,7 @@ TEST_CASE("Accurate, identity and translation transforms: the shortcuts stay fai
         const Eigen::Vector3d offset = m.world_from_object().topRightCorner<3, 1>();
         const cases::Case c{benign.id, benign.shape, m, Ray{object_ray.origin + offset, object_ray.direction}};
         CAPTURE(shape, c.id.dump(), to_string(m.kind()), c.ray.origin.transpose(), c.ray.direction.transpose());
-        double exact_t = 0;
-        const std::optional<Hit> hit = require_faithful(accurate, c, exact_t);
+        const auto [hit, exact_t] = require_faithful(accurate, c);
         if (!hit) continue;
         ++hits;
         // A face's or cap's t is rounded once from within about u² of the exact t: correctly

@@ -201,22 +201,23 @@ TEST_CASE("Certified, the plane's and the disk's static filter: right decisions,
 }
 
 TEST_CASE("Certified, the disk's rim test carries the error of the object ray", "[certified][reference]") {
-  // Rays aimed from 10² to 10⁵ away at points within 10⁻¹⁰ of the rim of a rotated, scaled and
-  // moved disk. The fast kernel's object ray is then off by about u·‖o‖·‖X‖, more than the rim
-  // test's own roundings, so the filter must widen its bound by the object ray's radii (the
-  // input terms) to decide these rightly.
+  // Rays aimed from 10² to 10⁵ away at points within 2⁻³⁰ to 2⁻⁵⁰ (relative) of the rim of a
+  // rotated, scaled and moved disk. The fast kernel's object ray is then off by about
+  // u·‖o‖·‖X‖, more than the rim test's own roundings, so the filter must widen its bound by
+  // the object ray's radii (the input terms) to decide these rightly.
   std::mt19937_64 rng(20261213);
-  std::uniform_real_distribution<double> unit(-1, 1), angle(0, 360);
+  std::uniform_real_distribution<double> unit(-1, 1), degrees(0, 360);
+  std::uniform_int_distribution<int> offset_exponent(30, 50);
   FilterCounts n;
   for (int i = 0; i < 20000; ++i) {
     const Eigen::Vector3d scale(std::exp2(3 * unit(rng)), std::exp2(3 * unit(rng)), std::exp2(3 * unit(rng)));
     const Transform m = Transform::translate(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 100) *
-                        Transform::rotate_z(angle(rng)) * Transform::rotate_y(angle(rng)) *
-                        Transform::rotate_x(angle(rng)) * Transform::scale(scale);
-    const double phi = angle(rng) * M_PI / 180, rim = 1 + std::ldexp(unit(rng), -30 - static_cast<int>(20 * (unit(rng) + 1) / 2));
-    const Eigen::Vector4d target = m.world_from_object() * Eigen::Vector4d(rim * std::cos(phi), rim * std::sin(phi), 0, 1);
-    Eigen::Vector3d d(unit(rng), unit(rng), unit(rng));
-    d.normalize();
+                        Transform::rotate_z_degrees(degrees(rng)) * Transform::rotate_y_degrees(degrees(rng)) *
+                        Transform::rotate_x_degrees(degrees(rng)) * Transform::scale(scale);
+    const Eigen::Vector2d along = Eigen::Vector2d(unit(rng), unit(rng)).normalized();  // toward a rim point
+    const Eigen::Vector2d rim = along * (1 + std::ldexp(unit(rng), -offset_exponent(rng)));
+    const Eigen::Vector4d target = m.world_from_object() * Eigen::Vector4d(rim.x(), rim.y(), 0, 1);
+    const Eigen::Vector3d d = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
     const double distance = std::exp2(6.6 + 10 * (unit(rng) + 1) / 2);
     const cases::Case c{nlohmann::json(i), Disk{}, m, Ray{target.head<3>() - distance * d, d}};
     CAPTURE(i, m.world_from_object(), c.ray.origin.transpose(), c.ray.direction.transpose());

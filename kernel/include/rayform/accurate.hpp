@@ -45,10 +45,10 @@ namespace detail {
 /// against A itself: y₀ = fl(X·d_hi); r = d − A·y₀ formed as if in twice the working
 /// precision (Dot2 of Ogita, Rump & Oishi 2005: every product by TwoProd, the partial sums by
 /// TwoSum, pairwise, the errors gathered); y = y₀ + X·r, returned as the unevaluated pair
-/// (y₀, X·r), not renormalised (|X·r| is about ρ·|y₀|: `renormalised` makes hi the nearest double). X's
-/// relative error ρ (about κ·u) leaves y with a relative error of about ρ² + κ·u² (Higham,
-/// "Accuracy and Stability of Numerical Algorithms", §12.1): the error of the double M⁻¹
-/// does not reach t.
+/// (y₀, X·r), not renormalised (|X·r| is about ρ·|y₀|: `renormalised` makes hi the nearest
+/// double). X's relative error ρ (about κ·u) leaves y with a relative error of about
+/// ρ² + κ·u² (Higham, "Accuracy and Stability of Numerical Algorithms", §12.1): the error of
+/// the double M⁻¹ does not reach t.
 ///
 /// `a` and `x` are any matrices whose top left 3x3 blocks are A and X (the transform's 4x4
 /// matrices, or their transposes for the normal), read in place: copying the blocks into
