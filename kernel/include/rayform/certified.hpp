@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <type_traits>
 
 #include "rayform/accurate.hpp"
 #include "rayform/ball.hpp"
@@ -219,6 +220,20 @@ template <class Shape>
     return certified_by_exact(prepared.instance, ray);
   }
 }
+
+/// The world normal of a static-filter hit: normal_to_world's computation, forced inline for
+/// the plane and the disk and called for the rest. Measured in `rayform bench`, interleaved
+/// runs of the two builds: forced inline, the certified plane's identity query went from 6.5
+/// to 4.7 ns and the disk's from 11.5 to 9.8 ns (rigid 17.0 → 16.4), while the cone's rigid
+/// query went from 43 to 60 ns (GCC's inlining budget moves) and the sphere's did not change.
+template <class Shape>
+RAYFORM_INLINE Eigen::Vector3d certified_world_normal(const Transform& m, const Eigen::Vector3d& normal) {
+  if constexpr (std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {
+    return normal_to_world_inline(m, normal);
+  } else {
+    return normal_to_world(m, normal);
+  }
+}
 }  // namespace detail
 
 /// Certified mode, world space. First, for every primitive, a static filter
@@ -250,7 +265,7 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
     if (f.outcome == detail::StaticFilter::Outcome::hit) {
       answer.t_lo = detail::down(f.t - f.error);
       answer.t_hi = detail::up(f.t + f.error);
-      answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, f.normal), f.point};
+      answer.hit = Hit{f.t, at(ray, f.t), detail::certified_world_normal<Shape>(m, f.normal), f.point};
       return answer;
     }
   }
