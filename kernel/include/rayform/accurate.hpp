@@ -371,7 +371,9 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   // n ∝ A⁻ᵀ·g, solved with the kernel's Xᵀ and refined against Aᵀ.
   const Vector3Pair n = solve_refined(m.world_from_object().transpose(), m.object_from_world().transpose(),
                                       {g, Eigen::Vector3d::Zero()});
-  return Hit{t, at(ray, t), unit_vector(n.hi + n.lo), object_point};
+  // Summed component by component (Eigen's n.hi + n.lo was materialised by an out-of-line call).
+  const Eigen::Vector3d sum(n.hi.x() + n.lo.x(), n.hi.y() + n.lo.y(), n.hi.z() + n.lo.z());
+  return Hit{t, at(ray, t), unit_vector(sum), object_point};
 }
 
 /// The accurate mode for an object-space origin farther than k_recentring_distance (or NaN):

@@ -81,7 +81,12 @@ namespace detail {
 /// first scaled by a power of two (exact), so huge and tiny normals still come out unit.
 RAYFORM_INLINE Eigen::Vector3d unit_vector(const Eigen::Vector3d& n) {
   const double squared = n.x() * n.x() + n.y() * n.y() + n.z() * n.z();
-  if (squared > 0x1p-1000 && squared < 0x1p1000) return n / std::sqrt(squared);
+  if (squared > 0x1p-1000 && squared < 0x1p1000) {
+    // Component by component: Eigen's n / s is an expression whose materialisation GCC
+    // sometimes keeps out of line (a call in the caller's loop); the same three divisions.
+    const double length = std::sqrt(squared);
+    return {n.x() / length, n.y() / length, n.z() / length};
+  }
   return detail::unit_vector_rescaled(n);
 }
 
