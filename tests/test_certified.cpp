@@ -29,7 +29,7 @@ void check_filter_case(const cases::Case& c, bool benign, FilterCounts& n) {
   const ObjectRayBound bound = object_ray_bound(m);
   if (!bound.valid) return;
   const Ray object_ray = to_object_space(m, c.ray);
-  const detail::ObjectRayRadii r = detail::radii(c.ray, bound, m.kind());
+  const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
   const Shape& shape = std::get<Shape>(c.shape);
   const detail::StaticFilter f = detail::static_filter(shape, object_ray, r.origin, r.direction);
   if (benign) ++n.benign;

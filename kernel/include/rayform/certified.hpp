@@ -88,14 +88,15 @@ namespace detail {
 struct ObjectRayRadii {
   double origin = 0, direction = 0;
 };
-RAYFORM_INLINE ObjectRayRadii radii(const Ray& world_ray, const ObjectRayBound& bound, TransformKind kind) {
-  // By the transform's kind, which the query has already read, rather than by testing the
-  // bound's scales: an identity's object ray is exact, and a translation's direction is.
+RAYFORM_INLINE ObjectRayRadii radii(const Ray& world_ray, const ObjectRayBound& bound) {
+  // The norms only where a scale needs them (an identity's bound is all zeros: measured 1 ns
+  // of a 13 ns certified sphere query when they were taken anyway).
   const auto norm = [](const Eigen::Vector3d& x) { return x.cwiseAbs().maxCoeff(); };
   ObjectRayRadii r;
-  if (kind == TransformKind::identity) return r;
-  r.origin = widen(bound.origin_scale * norm(world_ray.origin) + bound.origin_offset);
-  if (kind != TransformKind::translation) r.direction = widen(bound.direction_scale * norm(world_ray.direction));
+  if (bound.origin_scale != 0 || bound.origin_offset != 0) {
+    r.origin = widen(bound.origin_scale * norm(world_ray.origin) + bound.origin_offset);
+  }
+  if (bound.direction_scale != 0) r.direction = widen(bound.direction_scale * norm(world_ray.direction));
   return r;
 }
 
@@ -207,7 +208,7 @@ template <class Shape>
   try {
     if (!prepared.bound.valid) throw Undecided();
     const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
-    const auto h = ball_intersect(prepared.instance.shape, enclose(object_ray, radii(ray, prepared.bound, m.kind())));
+    const auto h = ball_intersect(prepared.instance.shape, enclose(object_ray, radii(ray, prepared.bound)));
     CertifiedAnswer answer;
     if (!h) return answer;
     const double t = h->t.m;
@@ -254,7 +255,7 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
   const Transform& m = prepared.instance.world_from_object;
   if (prepared.bound.valid) {
     const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
-    const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound, m.kind());
+    const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound);
     // Assigned, not initialised: GCC 12 then keeps the filter's result in registers (measured,
     // rayform bench: the identity sphere's certified query 14.8 ns initialised, 12.5 assigned).
     detail::StaticFilter f;
