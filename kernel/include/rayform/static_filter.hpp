@@ -166,7 +166,8 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
 /// |ṽ_z| ≥ 2r_v so that the exact v_z has ṽ_z's sign and 1/(|ṽ_z| − r_v) ≤ 2·reciprocal_bound);
 /// a zero ṽ_z with r_v = 0 is an exact parallel ray (a decided miss). For the disk, the exact
 /// point is inside the closed disk iff m_x² + m_y² ≤ v_z², m_i = o_i·v_z − o_z·v_i (the point
-/// times v_z): no division, so this bound does not wait for t̃. Each m̃_i is within
+/// times v_z): no division, so it is tested first and a ray past the rim is a miss without t̃'s
+/// division and bound. Each m̃_i is within
 /// E_i = r_o·(|ṽ_z| + |ṽ_i|) + r_v·(|õ_i| + |õ_z|) + 2r_o·r_v + 2u·(|fl(õ_i·ṽ_z)| + |fl(õ_z·ṽ_i)|)
 /// of the exact m_i (the inputs, then gamma(2) of the two products), so m_x² + m_y² − v_z² is
 /// within Σ(2|m̃_i| + E_i)·E_i + (2|ṽ_z| + r_v)·r_v + 3u·(m̃_x² + m̃_y² + ṽ_z²): decided inside
@@ -183,14 +184,9 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
     return out;
   }
   if (!(std::abs(vz) >= 2 * rv) || vz == 0) return out;
-  const double t = plane_crossing(r, 0.0);  // −õ_z/ṽ_z: a quotient of numbers off by r_o and r_v
-  const double e = quotient_error(t, ro, vz, rv);
-  const Placement placement = place(t, e, r);
-  if (placement != Placement::inside) {
-    if (placement == Placement::outside) out.outcome = Outcome::miss;
-    return out;
-  }
-  const Eigen::Vector3d p = point_on_plane(r, t, 0.0);
+  // The disk's rim test first: it needs no t, and a ray that passes the rim is a decided miss
+  // without the division and t's bound. Undecided at the rim, the t test may still decide a miss.
+  bool rim_undecided = false;
   if constexpr (Disk) {
     const Eigen::Vector3d& o = r.origin;
     const Eigen::Vector3d& v = r.direction;
@@ -206,8 +202,17 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
       out.outcome = Outcome::miss;
       return out;
     }
-    if (!(side < -e_s)) return out;  // the rim: undecided
+    rim_undecided = !(side < -e_s);
   }
+  const double t = plane_crossing(r, 0.0);  // −õ_z/ṽ_z: a quotient of numbers off by r_o and r_v
+  const double e = quotient_error(t, ro, vz, rv);
+  const Placement placement = place(t, e, r);
+  if (placement != Placement::inside) {
+    if (placement == Placement::outside) out.outcome = Outcome::miss;
+    return out;
+  }
+  if (rim_undecided) return out;  // the rim: undecided
+  const Eigen::Vector3d p = point_on_plane(r, t, 0.0);
   out.outcome = Outcome::hit;
   out.t = t;
   out.error = e;
