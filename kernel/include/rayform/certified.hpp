@@ -223,9 +223,10 @@ template <class Shape>
 
 /// The world normal of a static-filter hit: normal_to_world's computation, forced inline for
 /// the plane and the disk and called for the rest. Measured in `rayform bench`, interleaved
-/// runs of the two builds: forced inline, the certified plane's identity query went from 6.5
-/// to 4.7 ns and the disk's from 11.5 to 9.8 ns (rigid 17.0 → 16.4), while the cone's rigid
-/// query went from 43 to 60 ns (GCC's inlining budget moves) and the sphere's did not change.
+/// runs of the two builds (docs/performance.md): forced inline, the certified plane's identity
+/// query went from 6.5 to 4.6 ns and the disk's from 12.2 to 10.0 ns (rigid 18.2 → 16.7);
+/// forced inline for every shape, the cone's rigid query went from 43 to 60 ns (GCC's inlining
+/// budget moves) and the sphere's did not change.
 template <class Shape>
 RAYFORM_INLINE Eigen::Vector3d certified_world_normal(const Transform& m, const Eigen::Vector3d& normal) {
   if constexpr (std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {

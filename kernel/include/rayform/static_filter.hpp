@@ -184,8 +184,8 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
     return out;
   }
   if (!(std::abs(vz) >= 2 * rv) || vz == 0) return out;
-  // The disk's rim test first: it needs no t, and a ray that passes the rim is a decided miss
-  // without the division and t's bound. Undecided at the rim, the t test may still decide a miss.
+  // The disk's rim test first (see above). Undecided at the rim, the t test may still decide a
+  // miss, so no case decided with the t test first is left undecided.
   bool rim_undecided = false;
   if constexpr (Disk) {
     const Eigen::Vector3d& o = r.origin;
