@@ -110,11 +110,24 @@ RAYFORM_INLINE Eigen::Vector3d normal_to_world_inline(const Transform& transform
 }
 }  // namespace detail
 
+namespace detail {
+/// normal_to_world's body, which GCC may keep out of line: the normal comes in three registers.
+/// Passed as a reference, it went through the caller's stack, where GCC had merged it into a
+/// 32-byte store (for the plane, with the hit point's z: four constants) that the call read with a
+/// 16-byte load across the store's two halves. Intel cores do not forward a store to such a
+/// load (on a Xeon of family 6, model 207: 8.2 ns against 3.1 per store and reload, in a scratch
+/// loop), so the call waited for the store to reach the cache: `rayform bench`'s fast plane
+/// query took 19.4 ns under the identity, 8.1 ns with the components passed by value.
+inline Eigen::Vector3d normal_to_world_components(const Transform& transform, double x, double y, double z) {
+  return normal_to_world_inline(transform, Eigen::Vector3d(x, y, z));
+}
+}  // namespace detail
+
 /// An object-space normal taken to world space and normalised. The general rule is the inverse
 /// transpose (M⁻¹)ᵀ·n; when M's linear part is s·Q with Q orthogonal, (M⁻¹)ᵀ = Q/s points the
 /// same way as M = s·Q, so M's own linear part serves and no transpose is read.
-inline Eigen::Vector3d normal_to_world(const Transform& transform, const Eigen::Vector3d& normal) {
-  return detail::normal_to_world_inline(transform, normal);
+RAYFORM_INLINE Eigen::Vector3d normal_to_world(const Transform& transform, const Eigen::Vector3d& normal) {
+  return detail::normal_to_world_components(transform, normal.x(), normal.y(), normal.z());
 }
 
 /// The fast and accurate modes' range, in object space: every component of the object-space
