@@ -42,8 +42,10 @@ struct StaticFilter {
   enum class Outcome { undecided, miss, hit } outcome = Outcome::undecided;
   double t = 0;      ///< the fast kernel's t (a hit)
   double error = 0;  ///< |t − t_exact| ≤ error (a hit)
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< the fast kernel's object point (a hit)
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< the fast kernel's object normal (a hit)
+  // Zeros by the components' constructor: with Eigen's Zero() expression GCC kept the default
+  // constructor out of line, two calls in the cylinder's and cone's certified loops.
+  Eigen::Vector3d point{0.0, 0.0, 0.0};   ///< the fast kernel's object point (a hit)
+  Eigen::Vector3d normal{0.0, 0.0, 0.0};  ///< the fast kernel's object normal (a hit)
 };
 
 /// The static filters' constants: u; the absolute term each bound gets for roundings in the
