@@ -108,16 +108,15 @@ RAYFORM_INLINE Eigen::Vector3d normal_to_world_inline(const Transform& transform
   }
   return unit_vector(apply_linear_transposed(transform.object_from_world(), normal));
 }
-}  // namespace detail
 
-namespace detail {
 /// normal_to_world's body, which GCC may keep out of line: the normal comes in three registers.
 /// Passed as a reference, it went through the caller's stack, where GCC had merged it into a
 /// 32-byte store (for the plane, with the hit point's z: four constants) that the call read with a
-/// 16-byte load across the store's two halves. Intel cores do not forward a store to such a
-/// load (on a Xeon of family 6, model 207: 8.2 ns against 3.1 per store and reload, in a scratch
-/// loop), so the call waited for the store to reach the cache: `rayform bench`'s fast plane
-/// query took 19.4 ns under the identity, 8.1 ns with the components passed by value.
+/// 16-byte load across the store's two halves. The Intel Xeon this was measured on (family 6,
+/// model 207) does not forward a store to such a load (7.7–8.8 ns against 3.1–3.5 per store and
+/// reload, in a scratch loop), so the call waited for the store to reach the cache:
+/// `rayform bench`'s fast plane query took 19.4 ns under the identity there, 8.1 ns with the
+/// components passed by value.
 inline Eigen::Vector3d normal_to_world_components(const Transform& transform, double x, double y, double z) {
   return normal_to_world_inline(transform, Eigen::Vector3d(x, y, z));
 }
