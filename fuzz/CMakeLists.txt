@@ -1,7 +1,9 @@
 # libFuzzer targets (Clang only). CTest runs each for RAYFORM_FUZZ_SECONDS on a scratch corpus
 # seeded from fuzz/corpus/<target>; label `fuzz`. A longer run by hand:
 #   build-asan/bin/fuzz_kernel -max_total_time=600 fuzz/corpus/kernel
-set(RAYFORM_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs under CTest")
+# 60: fuzz_kernel's slowest seed alone takes 27.5 s under the sanitizers on the project's Intel
+# machine (run_fuzzer.cmake), which left 30 s little time to fuzz.
+set(RAYFORM_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz target runs under CTest")
 
 function(rayform_add_fuzzer name corpus)
   add_executable(${name} ${ARGN})
