@@ -222,9 +222,10 @@ template <class Shape>
 }
 
 /// The world normal of a static-filter hit: normal_to_world's computation, forced inline for
-/// the plane and the disk and called for the rest. Measured in `rayform bench`, interleaved
-/// runs of the two builds (docs/performance.md): forced inline, the certified plane's identity
-/// query went from 6.5 to 4.6 ns and the disk's from 12.2 to 10.0 ns (rigid 18.2 → 16.7);
+/// the plane and the disk and called for the rest. Measured on the AMD machine in `rayform
+/// bench`, interleaved runs of the two builds (docs/performance.md; not re-measured on the
+/// Intel one): forced inline, the certified plane's identity query went from 6.5 to 4.6 ns and
+/// the disk's from 12.2 to 10.0 ns (rigid 18.2 → 16.7);
 /// forced inline for every shape, the cone's rigid query went from 43 to 60 ns (GCC's inlining
 /// budget moves) and the sphere's did not change.
 template <class Shape>
