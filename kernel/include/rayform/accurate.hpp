@@ -441,10 +441,11 @@ RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray,
 /// object ray is (o − c, v), so the exact t is N/v_axis with N = (c_axis + side·height) − o_axis,
 /// a sum of three doubles (side = ±1). N as hi + lo by two TwoSums (the second lo part's
 /// rounding is u² of N); t₀ = fl(N_hi/v_axis); the division's remainder N_hi − t₀·v_axis is
-/// exact by one FMA, so t = t₀ + (remainder + N_lo)/v_axis, whose correction (at most about an
-/// ulp of t₀) carries a relative error of 2u: t is rounded once from within u² of the exact t,
+/// exact by one FMA, so t = t₀ + (remainder + N_lo)·(1/v_axis), whose correction (at most about
+/// an ulp of t₀) carries a relative error of 3u: t is rounded once from within u² of the exact t,
 /// faithful, and correctly rounded but for near-ties. No Newton step, no pairs for the point.
-/// Should t leave (t_min, t_max), the fast answer.
+/// Should t leave (t_min, t_max), the fast answer (so also for |v_axis| < 2^-1024, whose
+/// reciprocal overflows and makes t infinite or NaN).
 template <class Shape>
 RAYFORM_INLINE std::optional<Hit> face_hit_by_division(const Instance<Shape>& instance, const Ray& ray,
                                                        const PartHit& found) {
@@ -454,9 +455,11 @@ RAYFORM_INLINE std::optional<Hit> face_hit_by_division(const Instance<Shape>& in
   const double c = m.kind() == TransformKind::translation ? m.world_from_object()(axis, 3) : 0.0;  // M's translation
   const DoubleDouble shifted = two_sum(c, -ray.origin[axis]);
   const DoubleDouble numerator = two_sum(shifted.hi, found.side * found.height);
-  const double t0 = numerator.hi / v;
+  // The reciprocal is taken beside t₀, not divided after it: two independent divisions
+  // (rayform bench, interleaved: the plane's translation row 14.9 → 14.3 ns, the disk's 17.7 → 16.9).
+  const double t0 = numerator.hi / v, reciprocal = 1 / v;
   const double remainder = std::fma(-t0, v, numerator.hi);
-  const double t = t0 + (remainder + (numerator.lo + shifted.lo)) / v;
+  const double t = t0 + (remainder + (numerator.lo + shifted.lo)) * reciprocal;
   if (!in_interval(ray, t)) return fast_answer(instance, ray);
   const Eigen::Matrix4d& f = m.world_from_object();
   Eigen::Vector3d object_point;
