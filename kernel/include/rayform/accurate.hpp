@@ -471,6 +471,65 @@ RAYFORM_INLINE std::optional<Hit> face_hit_by_division(const Instance<Shape>& in
   return Hit{t, at(ray, t), found.hit.normal, object_point};
 }
 
+/// The plane z = 0 of object space under a linear transform M = (A, c), crossed in world
+/// space: it is the set of x with n·(x − c) = 0 for n = a₀ × a₁, the cross product of A's
+/// first two columns, which is exactly the direction of A⁻ᵀ·e_z (the third row of A⁻¹ is
+/// n/det A). So t* = n·(c − o)/(n·d) needs no inverse, and no object ray, at all:
+/// - n as pairs: each component a difference of two products, by two TwoProds and a TwoSum,
+///   within about u² of the products' size;
+/// - N = n·(c − o), with c − o exact by TwoSum, and D = n·d by Dot2 (Ogita, Rump & Oishi
+///   2005: the products by TwoProd, their hi parts summed pairwise by TwoSum, the errors and
+///   the lo parts' first-order terms gathered), each renormalised;
+/// - t₀ = fl(N_hi/D_hi), its remainder N_hi − t₀·D_hi exact by one FMA, and
+///   t = t₀ + (remainder + N_lo − t₀·D_lo)·(1/D_hi), the reciprocal taken beside t₀.
+/// An error δn in n moves t by δn·(c − p)/D (p the hit point): the point's distance from c, not
+/// the ray's length, over |d|·cos θ. So t's relative error is about u²/cos θ, whatever κ(A) and
+/// however far the origin: faithful, and correctly rounded but for near-ties. The normal is
+/// sign(det A)·n/|n|, the exact normal's direction to a few u. Empty when N or D leaves
+/// [2^-900, 2^900], so that no product or lo part underflows or overflows (objects beyond
+/// about 10^±90 in size, an origin in the plane, a parallel ray): the caller then refines in
+/// object space. Measured against steps 2–4 of docs/accuracy.md in `rayform bench`
+/// (interleaved): the plane's rigid query 23.1 → 20.2 ns, its affine one 30.5 → 20.4 ns.
+struct WorldPlaneCrossing {
+  double t = 0;
+  Eigen::Vector3d normal;
+};
+RAYFORM_INLINE std::optional<WorldPlaneCrossing> world_plane_crossing(const Transform& m, const Ray& ray) {
+  const Eigen::Matrix4d& f = m.world_from_object();
+  // Scalars and pairs passed by value throughout: a Vector3Pair here went through the stack,
+  // stored in pieces and reloaded whole (no store forwarding).
+  const auto cross = [&f](int j, int k) RAYFORM_INLINE_LAMBDA {  // (a₀ × a₁)_i, i = k + 1 mod 3
+    const DoubleDouble plus = two_product(f(j, 0), f(k, 1)), minus = two_product(-f(k, 0), f(j, 1));
+    const DoubleDouble sum = two_sum(plus.hi, minus.hi);
+    return DoubleDouble{sum.hi, sum.lo + (plus.lo + minus.lo)};
+  };
+  const DoubleDouble nx = cross(1, 2), ny = cross(2, 0), nz = cross(0, 1);
+  // n·y for a pair y = (y_hi, y_lo) by Dot2, renormalised.
+  const auto dot2 = [nx, ny, nz](DoubleDouble yx, DoubleDouble yy, DoubleDouble yz) RAYFORM_INLINE_LAMBDA {
+    const DoubleDouble p0 = two_product(nx.hi, yx.hi), p1 = two_product(ny.hi, yy.hi), p2 = two_product(nz.hi, yz.hi);
+    const DoubleDouble first = two_sum(p0.hi, p1.hi), sum = two_sum(first.hi, p2.hi);
+    const double lo = ((first.lo + sum.lo) + ((p0.lo + p1.lo) + p2.lo)) +
+                      ((nx.hi * yx.lo + nx.lo * yx.hi) + (ny.hi * yy.lo + ny.lo * yy.hi) + (nz.hi * yz.lo + nz.lo * yz.hi));
+    return two_sum(sum.hi, lo);
+  };
+  const DoubleDouble numerator = dot2(two_sum(f(0, 3), -ray.origin.x()), two_sum(f(1, 3), -ray.origin.y()),
+                                      two_sum(f(2, 3), -ray.origin.z()));
+  const DoubleDouble denominator = dot2({ray.direction.x(), 0.0}, {ray.direction.y(), 0.0}, {ray.direction.z(), 0.0});
+  const auto in_range = [](double x) RAYFORM_INLINE_LAMBDA {
+    return std::abs(x) >= 0x1p-900 && std::abs(x) <= 0x1p900;
+  };
+  if (!in_range(numerator.hi) || !in_range(denominator.hi)) return std::nullopt;
+  WorldPlaneCrossing crossing;
+  const double t0 = numerator.hi / denominator.hi, reciprocal = 1 / denominator.hi;
+  const double remainder = std::fma(-t0, denominator.hi, numerator.hi);
+  crossing.t = t0 + ((remainder + numerator.lo) - t0 * denominator.lo) * reciprocal;
+  // Its sign only: A is far from singular (det = n·a₂).
+  const double det = (nx.hi * f(0, 2) + ny.hi * f(1, 2)) + nz.hi * f(2, 2);
+  const double sign = det < 0 ? -1.0 : 1.0;
+  crossing.normal = unit_vector({sign * (nx.hi + nx.lo), sign * (ny.hi + ny.lo), sign * (nz.hi + nz.lo)});
+  return crossing;
+}
+
 }  // namespace detail
 
 /// Accurate mode, world space: the closest hit with t within about one ulp of the exact t and
@@ -483,16 +542,29 @@ RAYFORM_INLINE std::optional<Hit> face_hit_by_division(const Instance<Shape>& in
 /// solve against M itself (so the error of the double M⁻¹ does not reach t), the part's
 /// implicit function is evaluated there by Dot2 and divided by its slope along the fast
 /// kernel's object direction (whose relative error κ·u only scales the step, which is itself
-/// a few ulps of t). See detail::refined_hit.
+/// a few ulps of t). See detail::refined_hit. The plane's and the disk's hits under rigid,
+/// similarity and affine transforms take t from the world-space plane instead
+/// (detail::world_plane_crossing).
 template <class Shape>
 std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray& ray) {
   const Transform& m = instance.world_from_object;
+  const bool linear = m.kind() != TransformKind::identity && m.kind() != TransformKind::translation;
   const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
   if (!(r.origin.squaredNorm() <= k_recentring_distance * k_recentring_distance)) {
     return detail::intersect_accurate_far(instance, ray);
   }
   const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, r);
   if (!found) return std::nullopt;
+  if constexpr (std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {
+    // The plane and the disk under a linear transform: the fast kernel's decision, then t from
+    // the world-space plane, and the object point on the fast object ray at that t (z = 0).
+    if (linear) {
+      if (const auto crossing = detail::world_plane_crossing(m, ray)) {
+        if (!in_interval(ray, crossing->t)) return detail::fast_answer(instance, ray);
+        return Hit{crossing->t, at(ray, crossing->t), crossing->normal, point_on_plane(r, crossing->t, 0.0)};
+      }
+    }
+  }
   if (found->kind == detail::PartKind::face &&
       (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation)) {
     if (m.kind() == TransformKind::identity && found->height == 0) {
