@@ -102,21 +102,25 @@ TEST_CASE("Accurate, identity and translation transforms: the shortcuts stay fai
   }
 }
 
-TEST_CASE("Accurate, the plane and the disk under linear transforms: t from the world plane, correctly rounded",
+TEST_CASE("Accurate, faces and caps under linear transforms: t from the face's world plane, correctly rounded",
           "[accurate][reference]") {
-  // detail::world_plane_crossing: t = n·(c − o)/(n·d) with n = a₀ × a₁ as pairs, N and D by
-  // Dot2 and the division's exact remainder, so t is rounded once from within about u²/cos θ
-  // of the exact t: correctly rounded unless the exact t lies within about 2^-52 ulp of a
-  // midpoint. The benign family's object-space rays, placed by a rigid, a similarity and an
-  // affine transform (dropping n's lo parts fails the faithful check here; dropping the
-  // remainder or N's lo part fails the correctly rounded one).
+  // detail::world_face_crossing: t = n·(q − o)/(n·d) with n the cross product of two of A's
+  // columns as pairs, q − o exact as pairs, N and D by Dot2 and the division's exact
+  // remainder, so t is rounded once from within about u²/cos θ of the exact t: correctly
+  // rounded unless the exact t lies within about 2^-52 ulp of a midpoint. The benign family's
+  // object-space rays, placed by a rigid, a similarity and an affine transform; a face hit is
+  // one whose object point has its face coordinate exactly (±1 for the box's faces and the
+  // caps, which the refined point of a side hit does not meet; every hit of the plane and the
+  // disk). Dropping n's lo parts fails the faithful check here; dropping the remainder or N's
+  // lo part the correctly rounded one.
   const cases::Evaluator accurate = cases::evaluator("accurate");
   const Transform rigid = Transform::translate({3.25, -7.5, 1e3 / 3}) * Transform::rotate_z(0.7) *
                           Transform::rotate_y(-2.1) * Transform::rotate_x(1.3);
   const Transform similar = rigid * Transform::scale({2.5, 2.5, 2.5});
   const Transform stretched = rigid * Transform::scale({0.3, 4.0, 1.0 / 3});
-  for (const std::string shape : {"plane", "disk"}) {
-    long hits = 0;
+  for (const std::string shape : {"plane", "disk", "box", "cylinder", "cone"}) {
+    const bool flat = shape == "plane" || shape == "disk";
+    long face_hits = 0;
     for (const cases::Case& benign : cases::suite_cases("benign", shape, 200, 20261216)) {
       const Ray object_ray = to_object_space(benign.transform, benign.ray);
       for (const Transform& m : {rigid, similar, stretched}) {
@@ -126,11 +130,11 @@ TEST_CASE("Accurate, the plane and the disk under linear transforms: t from the 
         const cases::Case c{benign.id, benign.shape, m, world};
         CAPTURE(shape, c.id.dump(), to_string(m.kind()), c.ray.origin.transpose(), c.ray.direction.transpose());
         const auto [hit, exact_t] = require_faithful(accurate, c);
-        if (!hit) continue;
-        ++hits;
+        if (!hit || !(flat || (hit->object_point.array().abs() == 1).any())) continue;
+        ++face_hits;
         REQUIRE(hit->t == exact_t);
       }
     }
-    CHECK(hits >= 250);  // coverage only: about half of the 3 × 200 rays hit
+    CHECK(face_hits >= (flat ? 250 : shape == "box" ? 250 : 50));  // coverage only: the caps get fewer
   }
 }

@@ -471,35 +471,43 @@ RAYFORM_INLINE std::optional<Hit> face_hit_by_division(const Instance<Shape>& in
   return Hit{t, at(ray, t), found.hit.normal, object_point};
 }
 
-/// The plane z = 0 of object space under a linear transform M = (A, c), crossed in world
-/// space: it is the set of x with n·(x − c) = 0 for n = a₀ × a₁, the cross product of A's
-/// first two columns, which is exactly the direction of A⁻ᵀ·e_z (the third row of A⁻¹ is
-/// n/det A). So t* = n·(c − o)/(n·d) needs no inverse, and no object ray, at all:
+/// A face or cap side·p_axis = height of object space (side = ±1, height 0 or 1; the plane
+/// and the disk are axis 2, height 0) under a linear transform M = (A, c), crossed in world
+/// space. With (axis, j, k) a cyclic order, n = a_j × a_k, the cross product of two columns of
+/// A, is exactly the direction of row `axis` of A⁻¹ (which is n/det A, as n·a_axis = det A), so
+/// the face is the world plane n·(x − q) = 0 through q = c + side·height·a_axis, and
+/// t* = n·(q − o)/(n·d) needs no inverse, and no object ray, at all:
 /// - n as pairs: each component a difference of two products, by two TwoProds and a TwoSum,
 ///   within about u² of the products' size;
-/// - N = n·(c − o), with c − o exact by TwoSum, and D = n·d by Dot2 (Ogita, Rump & Oishi
-///   2005: the products by TwoProd, their hi parts summed pairwise by TwoSum, the errors and
-///   the lo parts' first-order terms gathered), each renormalised;
+/// - q − o exactly as pairs, each component a sum of three doubles (side·height·a_axis,i is
+///   exact) by two TwoSums, the second lo part's rounding u² of the sum;
+/// - N = n·(q − o) and D = n·d by Dot2 (Ogita, Rump & Oishi 2005: the products by TwoProd,
+///   their hi parts summed pairwise by TwoSum, the errors and the lo parts' first-order terms
+///   gathered), each renormalised;
 /// - t₀ = fl(N_hi/D_hi), its remainder N_hi − t₀·D_hi exact by one FMA, and
 ///   t = t₀ + (remainder + N_lo − t₀·D_lo)·(1/D_hi), the reciprocal taken beside t₀.
-/// An error δn in n moves t by δn·(c − p)/D (p the hit point): the point's distance from c, not
+/// An error δn in n moves t by δn·(q − p)/D (p the hit point): the point's distance from q, not
 /// the ray's length, over |d|·cos θ. So t's relative error is about u²/cos θ, whatever κ(A) and
-/// however far the origin: faithful, and correctly rounded but for near-ties. The normal is
-/// sign(det A)·n/|n|, the exact normal's direction to a few u. Empty when N or D leaves
-/// [2^-900, 2^900], so that no product or lo part underflows or overflows (objects beyond
-/// about 10^±90 in size, an origin in the plane, a parallel ray): the caller then refines in
-/// object space. Measured against steps 2–4 of docs/accuracy.md in `rayform bench`
-/// (interleaved): the plane's rigid query 23.1 → 20.2 ns, its affine one 30.5 → 20.4 ns.
-struct WorldPlaneCrossing {
+/// however far the origin: faithful, and correctly rounded but for near-ties. The outward
+/// normal is side·sign(det A)·n/|n|, the exact normal's direction to a few u. Empty when N or
+/// D leaves [2^-900, 2^900], so that no product or lo part underflows or overflows (objects
+/// beyond about 10^±90 in size, an origin in the face's plane, a parallel ray): the caller then
+/// refines in object space. Measured against steps 2–4 of docs/accuracy.md in `rayform bench`
+/// (interleaved): the plane's rigid query 23.1 → 20.2 ns, its affine one 30.5 → 20.4 ns, the
+/// box's affine one 91.1 → 81.5 ns.
+struct WorldFaceCrossing {
   double t = 0;
   Eigen::Vector3d normal;
 };
-RAYFORM_INLINE std::optional<WorldPlaneCrossing> world_plane_crossing(const Transform& m, const Ray& ray) {
+template <int Axis, bool Offset>
+RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const Transform& m, const Ray& ray, double side,
+                                                                    double height) {
   const Eigen::Matrix4d& f = m.world_from_object();
+  constexpr int axis = Axis, j = (Axis + 1) % 3, k = (Axis + 2) % 3;
   // Scalars and pairs passed by value throughout: a Vector3Pair here went through the stack,
   // stored in pieces and reloaded whole (no store forwarding).
-  const auto cross = [&f](int j, int k) RAYFORM_INLINE_LAMBDA {  // (a₀ × a₁)_i, i = k + 1 mod 3
-    const DoubleDouble plus = two_product(f(j, 0), f(k, 1)), minus = two_product(-f(k, 0), f(j, 1));
+  const auto cross = [&f, j, k](int r, int s) RAYFORM_INLINE_LAMBDA {  // (a_j × a_k)_i, i = s + 1 mod 3
+    const DoubleDouble plus = two_product(f(r, j), f(s, k)), minus = two_product(-f(s, j), f(r, k));
     const DoubleDouble sum = two_sum(plus.hi, minus.hi);
     return DoubleDouble{sum.hi, sum.lo + (plus.lo + minus.lo)};
   };
@@ -512,21 +520,27 @@ RAYFORM_INLINE std::optional<WorldPlaneCrossing> world_plane_crossing(const Tran
                       ((nx.hi * yx.lo + nx.lo * yx.hi) + (ny.hi * yy.lo + ny.lo * yy.hi) + (nz.hi * yz.lo + nz.lo * yz.hi));
     return two_sum(sum.hi, lo);
   };
-  const DoubleDouble numerator = dot2(two_sum(f(0, 3), -ray.origin.x()), two_sum(f(1, 3), -ray.origin.y()),
-                                      two_sum(f(2, 3), -ray.origin.z()));
+  const double offset = side * height;
+  const auto to_face = [&](int i) RAYFORM_INLINE_LAMBDA {  // q_i − o_i = (c_i − o_i) + side·height·a_axis,i
+    const DoubleDouble shifted = two_sum(f(i, 3), -ray.origin[i]);
+    if constexpr (!Offset) return shifted;
+    const DoubleDouble sum = two_sum(shifted.hi, offset * f(i, axis));
+    return DoubleDouble{sum.hi, sum.lo + shifted.lo};
+  };
+  const DoubleDouble numerator = dot2(to_face(0), to_face(1), to_face(2));
   const DoubleDouble denominator = dot2({ray.direction.x(), 0.0}, {ray.direction.y(), 0.0}, {ray.direction.z(), 0.0});
   const auto in_range = [](double x) RAYFORM_INLINE_LAMBDA {
     return std::abs(x) >= 0x1p-900 && std::abs(x) <= 0x1p900;
   };
   if (!in_range(numerator.hi) || !in_range(denominator.hi)) return std::nullopt;
-  WorldPlaneCrossing crossing;
+  WorldFaceCrossing crossing;
   const double t0 = numerator.hi / denominator.hi, reciprocal = 1 / denominator.hi;
   const double remainder = std::fma(-t0, denominator.hi, numerator.hi);
   crossing.t = t0 + ((remainder + numerator.lo) - t0 * denominator.lo) * reciprocal;
-  // Its sign only: A is far from singular (det = n·a₂).
-  const double det = (nx.hi * f(0, 2) + ny.hi * f(1, 2)) + nz.hi * f(2, 2);
-  const double sign = det < 0 ? -1.0 : 1.0;
-  crossing.normal = unit_vector({sign * (nx.hi + nx.lo), sign * (ny.hi + ny.lo), sign * (nz.hi + nz.lo)});
+  // Its sign only: A is far from singular (det = n·a_axis).
+  const double det = (nx.hi * f(0, axis) + ny.hi * f(1, axis)) + nz.hi * f(2, axis);
+  const double outward = det < 0 ? -side : side;
+  crossing.normal = unit_vector({outward * (nx.hi + nx.lo), outward * (ny.hi + ny.lo), outward * (nz.hi + nz.lo)});
   return crossing;
 }
 
@@ -542,9 +556,9 @@ RAYFORM_INLINE std::optional<WorldPlaneCrossing> world_plane_crossing(const Tran
 /// solve against M itself (so the error of the double M⁻¹ does not reach t), the part's
 /// implicit function is evaluated there by Dot2 and divided by its slope along the fast
 /// kernel's object direction (whose relative error κ·u only scales the step, which is itself
-/// a few ulps of t). See detail::refined_hit. The plane's and the disk's hits under rigid,
-/// similarity and affine transforms take t from the world-space plane instead
-/// (detail::world_plane_crossing).
+/// a few ulps of t). See detail::refined_hit. Hits on a face or cap (the plane, the disk,
+/// the box's faces, the caps of the cylinder and the cone) under rigid, similarity and affine
+/// transforms take t from the face's world-space plane instead (detail::world_face_crossing).
 template <class Shape>
 std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray& ray) {
   const Transform& m = instance.world_from_object;
@@ -555,18 +569,31 @@ std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray
   }
   const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, r);
   if (!found) return std::nullopt;
-  if constexpr (std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {
-    // The plane and the disk under a linear transform: the fast kernel's decision, then t from
-    // the world-space plane, and the object point on the fast object ray at that t (z = 0).
-    if (linear) {
-      if (const auto crossing = detail::world_plane_crossing(m, ray)) {
-        if (!in_interval(ray, crossing->t)) return detail::fast_answer(instance, ray);
-        return Hit{crossing->t, at(ray, crossing->t), crossing->normal, point_on_plane(r, crossing->t, 0.0)};
+  if (found->kind == detail::PartKind::face && linear) {
+    // A face or cap under a linear transform: the fast kernel's decision, then t from the
+    // face's world-space plane, and the object point on the fast object ray at that t (on the
+    // face exactly).
+    const auto crossing = [&]() RAYFORM_INLINE_LAMBDA {
+      // The axis and whether the face is off the centre as constants: with them read at run
+      // time the plane's rigid query took 43.0 ns against 36.5 (rayform bench, interleaved).
+      if constexpr (std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {
+        return detail::world_face_crossing<2, false>(m, ray, 1, 0);
+      } else {
+        switch (found->axis) {
+          case 0: return detail::world_face_crossing<0, true>(m, ray, found->side, found->height);
+          case 1: return detail::world_face_crossing<1, true>(m, ray, found->side, found->height);
+          default: return detail::world_face_crossing<2, true>(m, ray, found->side, found->height);
+        }
       }
+    }();
+    if (crossing) {
+      if (!in_interval(ray, crossing->t)) return detail::fast_answer(instance, ray);
+      Eigen::Vector3d object_point = at(r, crossing->t);
+      object_point[found->axis] = found->side * found->height;
+      return Hit{crossing->t, at(ray, crossing->t), crossing->normal, object_point};
     }
   }
-  if (found->kind == detail::PartKind::face &&
-      (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation)) {
+  if (found->kind == detail::PartKind::face && !linear) {
     if (m.kind() == TransformKind::identity && found->height == 0) {
       // The plane's and the disk's t under the identity: (0 − o_z)/v_z of the world ray
       // itself, one correctly rounded division of exact numbers, so already the double nearest
