@@ -105,8 +105,8 @@ RAYFORM_INLINE Eigen::Vector3d gradient(const QuadricPart& part, const Eigen::Ve
 }
 
 /// Which kind of part a fast hit lies on. The accurate mode's Newton step evaluates the
-/// sphere, the faces and caps and the cylinder's side by their own short forms, and the cone's
-/// side and a triangle's plane as a QuadricPart (general_part).
+/// sphere, the faces and caps and the sides of the cylinder and the cone by their own short
+/// forms, and a triangle's plane as a QuadricPart (general_part).
 enum class PartKind : unsigned char { sphere, face, cylinder_side, cone_side, triangle };
 
 /// The nearest fast hit of a canonical shape on an object-space ray, and the part it lies on,
@@ -149,13 +149,20 @@ RAYFORM_INLINE double sum_of_squares_minus_one(const Vector3Pair& p) {
   return sum + error;
 }
 
-/// The cone's side x² + y² − ((1 − z)/2)² as a QuadricPart.
-RAYFORM_INLINE QuadricPart cone_side() {
-  QuadricPart side;
-  side.q = {1, 1, -0.25};
-  side.b.hi.z() = 0.25;
-  side.c.hi = -0.25;
-  return side;
+/// The cone's side x² + y² − w² with w = (1 − z)/2 for p = p.hi + p.lo, by Dot2: 1 − z_hi
+/// exactly by TwoSum, so w = w_hi + w_lo with w_hi exact and w_lo rounded once from a term of
+/// about u·|w|; the three squares by TwoProd, their hi parts summed by TwoSum, every error and
+/// the first-order terms in the lo parts gathered. Within the bound of `evaluate` (the general
+/// quadric's form of the same function took one more TwoProd and TwoSum, for b_z·z).
+RAYFORM_INLINE double cone_side_residual(const Vector3Pair& p) {
+  const DoubleDouble rest = two_sum(1.0, -p.hi.z());
+  const double w = rest.hi / 2, w_lo = (rest.lo - p.lo.z()) / 2;
+  const DoubleDouble xx = two_product(p.hi.x(), p.hi.x()), yy = two_product(p.hi.y(), p.hi.y()),
+                     ww = two_product(w, w);
+  const DoubleDouble first = two_sum(xx.hi, yy.hi), sum = two_sum(first.hi, -ww.hi);
+  const double error = (first.lo + sum.lo) + ((xx.lo + yy.lo) - ww.lo) +
+                       2 * ((p.hi.x() * p.lo.x() + p.hi.y() * p.lo.y()) - w * w_lo);
+  return sum.hi + error;
 }
 
 /// The plane of a mesh's face through its three vertices: the edges as exact pairs, then
@@ -185,15 +192,13 @@ inline QuadricPart triangle_plane(const Mesh& s, std::size_t face) {
   return plane;
 }
 
-/// The general quadric of the hits on a shape's other parts, built once per hit: the cone's
-/// side, or the plane of the mesh's face hit. The other shapes have none (an empty struct).
+/// The general quadric of the hits on a shape's other parts, built once per hit: the plane of
+/// the mesh's face hit. The other shapes have none (an empty struct).
 struct NoGeneralPart {};
 template <class Shape>
 RAYFORM_INLINE auto general_part(const Shape& shape, const PartHit& h) {
   if constexpr (std::is_same_v<Shape, Mesh>) {
     return triangle_plane(shape, h.face);
-  } else if constexpr (std::is_same_v<Shape, Cone>) {
-    return cone_side();
   } else {
     return NoGeneralPart{};
   }
@@ -206,11 +211,11 @@ RAYFORM_INLINE double residual(const General& general, const PartHit& h, const V
   switch (h.kind) {
     case PartKind::sphere: return sum_of_squares_minus_one<3>(p);
     case PartKind::cylinder_side: return sum_of_squares_minus_one<2>(p);
+    case PartKind::cone_side: return cone_side_residual(p);
     case PartKind::face: {
       const DoubleDouble d = two_sum(h.side * p.hi[h.axis], -h.height);
       return d.hi + (d.lo + h.side * p.lo[h.axis]);
     }
-    case PartKind::cone_side:
     case PartKind::triangle: break;
   }
   if constexpr (std::is_same_v<General, QuadricPart>) return evaluate(general, p);
@@ -223,12 +228,12 @@ RAYFORM_INLINE Eigen::Vector3d part_gradient(const General& general, const PartH
   switch (h.kind) {
     case PartKind::sphere: return {2 * p.x(), 2 * p.y(), 2 * p.z()};
     case PartKind::cylinder_side: return {2 * p.x(), 2 * p.y(), 0};
+    case PartKind::cone_side: return {2 * p.x(), 2 * p.y(), (1 - p.z()) / 2};
     case PartKind::face: {
       Eigen::Vector3d g(0, 0, 0);
       g[h.axis] = h.side;
       return g;
     }
-    case PartKind::cone_side:
     case PartKind::triangle: break;
   }
   if constexpr (std::is_same_v<General, QuadricPart>) return gradient(general, p);
