@@ -498,8 +498,9 @@ RAYFORM_INLINE std::optional<Hit> face_hit_by_division(const Instance<Shape>& in
 /// D leaves [2^-900, 2^900], so that no product or lo part underflows or overflows (objects
 /// beyond about 10^±90 in size, an origin in the face's plane, a parallel ray): the caller then
 /// refines in object space. Measured against steps 2–4 of docs/accuracy.md in `rayform bench`
-/// (interleaved): the plane's rigid query 23.1 → 20.2 ns, its affine one 30.5 → 20.4 ns, the
-/// box's affine one 91.1 → 81.5 ns.
+/// (6 interleaved processes, medians): the plane's affine query 49.8 → 37.8 ns and the box's
+/// 90.5 → 80.7 ns, where those steps solve the normal against Aᵀ; the rigid and similarity
+/// rows within 2% (the plane's 36.8 → 37.4 ns).
 struct WorldFaceCrossing {
   double t = 0;
   Eigen::Vector3d normal;
@@ -511,7 +512,7 @@ RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const Transf
   constexpr int axis = Axis, j = (Axis + 1) % 3, k = (Axis + 2) % 3;
   // Scalars and pairs passed by value throughout: a Vector3Pair here went through the stack,
   // stored in pieces and reloaded whole (no store forwarding).
-  const auto cross = [&f, j, k](int r, int s) RAYFORM_INLINE_LAMBDA {  // (a_j × a_k)_i, i = s + 1 mod 3
+  const auto cross = [&f](int r, int s) RAYFORM_INLINE_LAMBDA {  // (a_j × a_k)_i, i = s + 1 mod 3
     const DoubleDouble plus = two_product(f(r, j), f(s, k)), minus = two_product(-f(s, j), f(r, k));
     const DoubleDouble sum = two_sum(plus.hi, minus.hi);
     return DoubleDouble{sum.hi, sum.lo + (plus.lo + minus.lo)};
@@ -549,6 +550,38 @@ RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const Transf
   return crossing;
 }
 
+/// A fast hit `found` on a face or cap of the object ray `r`, under a linear transform: t from
+/// the face's world-space plane (world_face_crossing) and the object point on `r` at that t,
+/// on the face exactly; or, where that declines, refined_hit. Out of line: inline, the larger
+/// intersect_accurate made the plane's identity query slower (12.6 → 15.0 ns, rayform bench,
+/// interleaved).
+template <class Shape>
+[[gnu::noinline]] std::optional<Hit> face_hit_in_world(const Instance<Shape>& instance, const Ray& ray, const Ray& r,
+                                                       const PartHit& found) {
+  const Transform& m = instance.world_from_object;
+  // The axis and whether the face is off the centre as constants: with them read at run time
+  // the plane's rigid query took 43.0 ns against 36.5 (rayform bench, interleaved).
+  const auto crossing = [&]() RAYFORM_INLINE_LAMBDA {
+    if constexpr (std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {
+      return world_face_crossing<2, false>(m, ray, 1, 0);
+    } else {
+      switch (found.axis) {
+        case 0: return world_face_crossing<0, true>(m, ray, found.side, found.height);
+        case 1: return world_face_crossing<1, true>(m, ray, found.side, found.height);
+        default: return world_face_crossing<2, true>(m, ray, found.side, found.height);
+      }
+    }
+  }();
+  if (!crossing) {
+    return refined_hit(instance, ray, found, object_point_pair(m, ray, found.hit.t, r),
+                       {r.direction, Eigen::Vector3d::Zero()}, 0);
+  }
+  if (!in_interval(ray, crossing->t)) return fast_answer(instance, ray);
+  Eigen::Vector3d object_point = at(r, crossing->t);
+  object_point[found.axis] = found.side * found.height;
+  return Hit{crossing->t, at(ray, crossing->t), crossing->normal, object_point};
+}
+
 }  // namespace detail
 
 /// Accurate mode, world space: the closest hit with t within about one ulp of the exact t and
@@ -574,30 +607,7 @@ std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray
   }
   const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, r);
   if (!found) return std::nullopt;
-  if (found->kind == detail::PartKind::face && linear) {
-    // A face or cap under a linear transform: the fast kernel's decision, then t from the
-    // face's world-space plane, and the object point on the fast object ray at that t (on the
-    // face exactly).
-    const auto crossing = [&]() RAYFORM_INLINE_LAMBDA {
-      // The axis and whether the face is off the centre as constants: with them read at run
-      // time the plane's rigid query took 43.0 ns against 36.5 (rayform bench, interleaved).
-      if constexpr (std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {
-        return detail::world_face_crossing<2, false>(m, ray, 1, 0);
-      } else {
-        switch (found->axis) {
-          case 0: return detail::world_face_crossing<0, true>(m, ray, found->side, found->height);
-          case 1: return detail::world_face_crossing<1, true>(m, ray, found->side, found->height);
-          default: return detail::world_face_crossing<2, true>(m, ray, found->side, found->height);
-        }
-      }
-    }();
-    if (crossing) {
-      if (!in_interval(ray, crossing->t)) return detail::fast_answer(instance, ray);
-      Eigen::Vector3d object_point = at(r, crossing->t);
-      object_point[found->axis] = found->side * found->height;
-      return Hit{crossing->t, at(ray, crossing->t), crossing->normal, object_point};
-    }
-  }
+  if (found->kind == detail::PartKind::face && linear) return detail::face_hit_in_world(instance, ray, r, *found);
   if (found->kind == detail::PartKind::face && !linear) {
     if (m.kind() == TransformKind::identity && found->height == 0) {
       // The plane's and the disk's t under the identity: (0 − o_z)/v_z of the world ray
