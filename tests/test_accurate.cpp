@@ -111,8 +111,10 @@ TEST_CASE("Accurate, faces and caps under linear transforms: t from the face's w
   // object-space rays, placed by a rigid, a similarity and an affine transform; a face hit is
   // one whose object point has its face coordinate exactly (±1 for the box's faces and the
   // caps, which the refined point of a side hit does not meet; every hit of the plane and the
-  // disk). Dropping n's lo parts fails the faithful check here; dropping the remainder or N's
-  // lo part the correctly rounded one.
+  // disk). Dropping n's lo parts or q − o's lo parts fails the faithful check here; dropping
+  // the remainder or N's lo part the correctly rounded one. Should the box's faces or the caps go
+  // back to the object-space path (whose refined point is not exactly on the face), their
+  // coverage count fails.
   const cases::Evaluator accurate = cases::evaluator("accurate");
   const Transform rigid = Transform::translate({3.25, -7.5, 1e3 / 3}) * Transform::rotate_z(0.7) *
                           Transform::rotate_y(-2.1) * Transform::rotate_x(1.3);

@@ -529,9 +529,12 @@ RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const Transf
   const double offset = side * height;
   const auto to_face = [&](int i) RAYFORM_INLINE_LAMBDA {  // q_i − o_i = (c_i − o_i) + side·height·a_axis,i
     const DoubleDouble shifted = two_sum(f(i, 3), -ray.origin[i]);
-    if constexpr (!Offset) return shifted;
-    const DoubleDouble sum = two_sum(shifted.hi, offset * f(i, axis));
-    return DoubleDouble{sum.hi, sum.lo + shifted.lo};
+    if constexpr (Offset) {
+      const DoubleDouble sum = two_sum(shifted.hi, offset * f(i, axis));
+      return DoubleDouble{sum.hi, sum.lo + shifted.lo};
+    } else {
+      return shifted;
+    }
   };
   const DoubleDouble numerator = dot2(to_face(0), to_face(1), to_face(2));
   const DoubleDouble denominator = dot2({ray.direction.x(), 0.0}, {ray.direction.y(), 0.0}, {ray.direction.z(), 0.0});
@@ -608,7 +611,7 @@ std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray
   const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, r);
   if (!found) return std::nullopt;
   if (found->kind == detail::PartKind::face && linear) return detail::face_hit_in_world(instance, ray, r, *found);
-  if (found->kind == detail::PartKind::face && !linear) {
+  if (found->kind == detail::PartKind::face) {
     if (m.kind() == TransformKind::identity && found->height == 0) {
       // The plane's and the disk's t under the identity: (0 − o_z)/v_z of the world ray
       // itself, one correctly rounded division of exact numbers, so already the double nearest
