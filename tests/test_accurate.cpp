@@ -3,7 +3,9 @@
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
 #include <optional>
+#include <variant>
 
 #include "check.hpp"
 #include "rayform/accurate.hpp"
@@ -138,5 +140,84 @@ TEST_CASE("Accurate, faces and caps under linear transforms: t from the face's w
       }
     }
     CHECK(face_hits >= (flat ? 250 : shape == "box" ? 250 : 50));  // coverage only: the caps get fewer
+  }
+}
+
+namespace {
+
+/// Whether two answers are the same bit for bit (a miss equals a miss).
+bool identical(const std::optional<Hit>& a, const std::optional<Hit>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  if (!a) return true;
+  const auto same = [](const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
+    return std::memcmp(x.data(), y.data(), sizeof(double) * 3) == 0;
+  };
+  return std::memcmp(&a->t, &b->t, sizeof(double)) == 0 && same(a->point, b->point) && same(a->normal, b->normal) &&
+         same(a->object_point, b->object_point);
+}
+
+}  // namespace
+
+TEST_CASE("Accurate, prepared instances answer as unprepared ones, bit for bit", "[accurate]") {
+  // prepare_accurate forms the face planes once; an unprepared instance forms the hit face's
+  // plane by the same function on every face hit. Every family, the ill-conditioned ones
+  // included, since the claim is identity, not accuracy. Coverage: the face hits under linear
+  // transforms, the only answers the prepared planes reach.
+  for (const std::string& family : cases::suite_names()) {
+    for (const std::string& shape : cases::shape_names()) {
+      long face_hits = 0;
+      for (const cases::Case& c : cases::suite_cases(family, shape, 200, 20261217)) {
+        std::visit(
+            [&](const auto& s) {
+              const Instance instance{s, c.transform};
+              const std::optional<Hit> unprepared = intersect_accurate(instance, c.ray);
+              const std::optional<Hit> prepared = intersect_accurate(prepare_accurate(instance), c.ray);
+              CAPTURE(family, shape, c.id.dump(), c.ray.origin.transpose(), c.ray.direction.transpose());
+              REQUIRE(identical(prepared, unprepared));
+              const bool linear = c.transform.kind() != TransformKind::identity &&
+                                  c.transform.kind() != TransformKind::translation;
+              if (prepared && linear && (prepared->object_point.array().abs() == 1).any()) ++face_hits;
+              if (prepared && linear && (shape == "plane" || shape == "disk")) ++face_hits;
+            },
+            c.shape);
+      }
+      if (family == "benign" && shape != "sphere" && shape != "mesh") {
+        CHECK(face_hits >= (shape == "cylinder" || shape == "cone" ? 20 : 50));  // coverage only: the caps get fewer
+      }
+    }
+  }
+}
+
+TEST_CASE("Accurate, faces of a tiny object far from the world origin: a fast t that lost digits is not reused",
+          "[accurate][reference]") {
+  // detail::world_face_crossing starts from the fast kernel's t₀ and corrects it by the
+  // remainder; when the correction exceeds 2^-30·|t₀| it divides N by D for t₀ instead. Here the
+  // fast object ray cancels (world coordinates near 10⁶, an object of size 10⁻³: its object-space
+  // error is about 10⁻⁷), so the fast t is off by far more than 2^-30 and that branch runs; the t
+  // returned must still be the correctly rounded one. Counted: the hits whose fast t was off by
+  // more than 2^-30 relative (the branch's coverage; measured 80, 75 and 85 of 100). The branch
+  // is a safeguard: at these offsets the remainder form alone would also round correctly (its
+  // error is u times the correction), so this test shows the branch sound, not needed.
+  const cases::Evaluator accurate = cases::evaluator("accurate");
+  const Transform m = Transform::translate({1e6, -2e6 / 3, 1e6 / 7}) * Transform::rotate_z(0.4) *
+                      Transform::rotate_y(1.1) * Transform::rotate_x(-0.6) * Transform::scale({1e-3, 2e-3, 1e-3});
+  for (const std::string shape : {"plane", "disk", "box"}) {
+    long far_off = 0, hits = 0;
+    for (const cases::Case& benign : cases::suite_cases("benign", shape, 200, 20261218)) {
+      const Ray object_ray = to_object_space(benign.transform, benign.ray);
+      const Eigen::Matrix4d& f = m.world_from_object();
+      const cases::Case c{benign.id, benign.shape, m,
+                          Ray{f.topLeftCorner<3, 3>() * object_ray.origin + f.topRightCorner<3, 1>(),
+                              f.topLeftCorner<3, 3>() * object_ray.direction}};
+      CAPTURE(shape, c.id.dump(), c.ray.origin.transpose(), c.ray.direction.transpose());
+      const auto [hit, exact_t] = require_faithful(accurate, c);
+      if (!hit || !(shape != "box" || (hit->object_point.array().abs() == 1).any())) continue;
+      ++hits;
+      REQUIRE(hit->t == exact_t);
+      const std::optional<Hit> fast = cases::evaluator("fast")(c);
+      if (fast && std::abs(fast->t - exact_t) > 0x1p-30 * std::abs(exact_t)) ++far_off;
+    }
+    CHECK(hits >= 50);     // coverage only
+    CHECK(far_off >= 10);  // coverage only: the division branch ran
   }
 }

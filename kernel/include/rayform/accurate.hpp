@@ -2,6 +2,7 @@
 // taken from the refined point.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -476,103 +477,187 @@ RAYFORM_INLINE std::optional<Hit> face_hit_by_division(const Instance<Shape>& in
   return Hit{t, at(ray, t), found.hit.normal, object_point};
 }
 
-/// A face or cap side·p_axis = height of object space (side = ±1, height 0 or 1; the plane
-/// and the disk are axis 2, height 0) under a linear transform M = (A, c), crossed in world
-/// space. With (axis, j, k) a cyclic order, n = a_j × a_k, the cross product of two columns of
-/// A, is exactly the direction of row `axis` of A⁻¹ (which is n/det A, as n·a_axis = det A), so
-/// the face is the world plane n·(x − q) = 0 through q = c + side·height·a_axis, and
-/// t* = n·(q − o)/(n·d) needs no inverse, and no object ray, at all:
-/// - n as pairs: each component a difference of two products, by two TwoProds and a TwoSum,
-///   within about u² of the products' size;
-/// - q − o exactly as pairs, each component a sum of three doubles (side·height·a_axis,i is
-///   exact) by two TwoSums, the second lo part's rounding u² of the sum;
-/// - N = n·(q − o) and D = n·d by Dot2 (Ogita, Rump & Oishi 2005: the products by TwoProd,
-///   their hi parts summed pairwise by TwoSum, the errors and the lo parts' first-order terms
-///   gathered), each renormalised;
-/// - t₀ = fl(N_hi/D_hi), its remainder N_hi − t₀·D_hi exact by one FMA, and
-///   t = t₀ + (remainder + N_lo − t₀·D_lo)·(1/D_hi), the reciprocal taken beside t₀.
-/// An error δn in n moves t by δn·(q − p)/D (p the hit point): the point's distance from q, not
-/// the ray's length, over |d|·cos θ. So t's relative error is about u²/cos θ, whatever κ(A) and
-/// however far the origin: faithful, and correctly rounded but for near-ties. The outward
-/// normal is side·sign(det A)·n/|n|, the exact normal's direction to a few u. Empty when N or
-/// D leaves [2^-900, 2^900], so that no product or lo part underflows or overflows (objects
-/// beyond about 10^±90 in size, an origin in the face's plane, a parallel ray): the caller then
-/// refines in object space. Measured against steps 2–4 of docs/accuracy.md in `rayform bench`
-/// (6 interleaved processes, medians): the plane's affine query 49.8 → 37.8 ns and the box's
-/// 90.5 → 80.7 ns, where those steps solve the normal against Aᵀ; the rigid and similarity
-/// rows within 2% (the plane's 36.8 → 37.4 ns).
-struct WorldFaceCrossing {
-  double t = 0;
-  Eigen::Vector3d normal;
+/// The world-space plane of the faces p_axis = ±h of object space under a linear transform
+/// M = (A, c), for one axis. With (axis, j, k) a cyclic order, n = a_j × a_k, the cross
+/// product of two columns of A, is exactly the direction of row `axis` of A⁻¹ (which is
+/// n/det A, as n·a_axis = det A), so the face side·p_axis = height is the world plane
+/// n·(x − c) = side·height·det A:
+/// - n as pairs, each component a difference of two products by two TwoProds and a TwoSum,
+///   the errors gathered in lo: within about u² of the products' size;
+/// - det A = n·a_axis, by Dot2 (Ogita, Rump & Oishi 2005: the products by TwoProd, their hi
+///   parts summed by TwoSum, the errors and the lo parts' first-order terms gathered) and
+///   renormalised, for faces off the centre (`Offset`, the box's and the caps); for the plane
+///   and the disk only its sign is used, and it is taken in doubles (A is far from singular);
+/// - `outward`, the unit normal of the face p_axis = +h in world space, sign(det A)·n/|n|
+///   (the exact normal's direction to a few u; the face −h takes its negation).
+struct FacePlane {
+  DoubleDouble n[3];
+  DoubleDouble det;
+  Eigen::Vector3d outward = Eigen::Vector3d::Zero();
 };
 template <int Axis, bool Offset>
-RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const Transform& m, const Ray& ray, double side,
-                                                                    double height) {
+RAYFORM_INLINE FacePlane face_plane(const Transform& m) {
   const Eigen::Matrix4d& f = m.world_from_object();
-  constexpr int axis = Axis, j = (Axis + 1) % 3, k = (Axis + 2) % 3;
-  // Scalars and pairs passed by value throughout: a Vector3Pair here went through the stack,
-  // stored in pieces and reloaded whole (no store forwarding).
+  constexpr int j = (Axis + 1) % 3, k = (Axis + 2) % 3;
   const auto cross = [&f](int r, int s) RAYFORM_INLINE_LAMBDA {  // (a_j × a_k)_i, i = s + 1 mod 3
     const DoubleDouble plus = two_product(f(r, j), f(s, k)), minus = two_product(-f(s, j), f(r, k));
     const DoubleDouble sum = two_sum(plus.hi, minus.hi);
     return DoubleDouble{sum.hi, sum.lo + (plus.lo + minus.lo)};
   };
-  const DoubleDouble nx = cross(1, 2), ny = cross(2, 0), nz = cross(0, 1);
-  // n·y for a pair y = (y_hi, y_lo) by Dot2, renormalised.
+  FacePlane plane;
+  plane.n[0] = cross(1, 2);
+  plane.n[1] = cross(2, 0);
+  plane.n[2] = cross(0, 1);
+  if constexpr (Offset) {
+    double sum = 0, error = 0;
+    for (int i = 0; i < 3; ++i) {
+      const DoubleDouble product = two_product(plane.n[i].hi, f(i, Axis));
+      const DoubleDouble partial = two_sum(sum, product.hi);
+      sum = partial.hi;
+      error += (partial.lo + product.lo) + plane.n[i].lo * f(i, Axis);
+    }
+    plane.det = two_sum(sum, error);
+  } else {
+    plane.det = {(plane.n[0].hi * f(0, Axis) + plane.n[1].hi * f(1, Axis)) + plane.n[2].hi * f(2, Axis), 0.0};
+  }
+  const double sign = plane.det.hi < 0 ? -1.0 : 1.0;
+  plane.outward = unit_vector({sign * (plane.n[0].hi + plane.n[0].lo), sign * (plane.n[1].hi + plane.n[1].lo),
+                               sign * (plane.n[2].hi + plane.n[2].lo)});
+  return plane;
+}
+
+/// The axes whose faces a shape has (its face planes, in this order): the box's three, the
+/// z = 0 of the plane and the disk, the caps z = ±1 of the cylinder and the base of the cone;
+/// none for the sphere and the mesh (whose triangles take the object-space path).
+template <class Shape>
+inline constexpr int k_face_axes = std::is_same_v<Shape, Box> ? 3 : std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Mesh> ? 0 : 1;
+
+/// The face planes of an instance's shape under its transform (unused under identity and
+/// translation, whose faces take face_hit_by_division): index `axis` for the box, 0 (axis 2)
+/// for the others.
+template <class Shape>
+using FacePlanes = std::array<FacePlane, k_face_axes<Shape>>;
+/// Whether a shape's faces lie off its centre (all but the plane's and the disk's z = 0).
+template <class Shape>
+inline constexpr bool k_offset_faces = !std::is_same_v<Shape, Plane> && !std::is_same_v<Shape, Disk>;
+template <class Shape>
+FacePlanes<Shape> face_planes(const Transform& m) {
+  FacePlanes<Shape> planes{};
+  if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) return planes;
+  if constexpr (k_face_axes<Shape> == 3) {
+    planes = {face_plane<0, true>(m), face_plane<1, true>(m), face_plane<2, true>(m)};
+  } else if constexpr (k_face_axes<Shape> == 1) {
+    planes = {face_plane<2, k_offset_faces<Shape>>(m)};
+  }
+  return planes;
+}
+
+/// A face or cap side·p_axis = height (side = ±1, height 0 or 1; the plane and the disk are
+/// axis 2, height 0) of M = (A, c) crossed in world space: its plane n·(x − c) =
+/// side·height·det A (face_plane) gives t* = N/D with N = n·(c − o) − side·height·det A and
+/// D = n·d, and needs no inverse, and no object ray, at all:
+/// - c − o exactly as pairs, by TwoSum;
+/// - N and D by Dot2 over the pairs, neither renormalised (side·height·det A is ±det A or 0,
+///   exact);
+/// - from t₀, the fast kernel's t, the remainder N_hi − t₀·D_hi by one FMA (exact when t₀ is
+///   the nearest double to N_hi/D_hi, else rounded, by u of (t* − t₀)·D), and
+///   t = t₀ + ((remainder + N_lo) − t₀·D_lo)·(1/D_hi): the correction's own error is about u
+///   of its size, 2^-82 of t while it stays within 2^-30·|t₀|. Reusing t₀ saves the division
+///   for it (rayform bench: see docs/performance.md). Should the correction exceed that (a fast
+///   t that lost digits, as for a 10⁻³ object 10⁶ from the world origin), t₀ = (N_hi + N_lo)/D_hi
+///   instead.
+/// An error δn in n moves t by δn·(c + side·height·a_axis − p)/D (p the hit point): the
+/// point's distance from the face's centre, not the ray's length, over |d|·cos θ. So t's
+/// relative error is about u²/cos θ, whatever κ(A) and however far the origin: faithful, and
+/// correctly rounded but for near-ties. The outward normal is side·outward. Empty when N or D
+/// leaves [2^-900, 2^900], so that no product or lo part underflows or overflows (objects
+/// beyond about 10^±90 in size, an origin in the face's plane, a parallel ray): the caller then
+/// refines in object space. Measured in docs/performance.md (the cross product prepared once,
+/// against forming it on every hit).
+struct WorldFaceCrossing {
+  double t = 0;
+  Eigen::Vector3d normal;
+};
+template <bool Offset>
+RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const FacePlane& plane, const Transform& m,
+                                                                    const Ray& ray, double side, double height,
+                                                                    double t0) {
+  const Eigen::Matrix4d& f = m.world_from_object();
+  const DoubleDouble nx = plane.n[0], ny = plane.n[1], nz = plane.n[2];
+  // n·y for a pair y = (y_hi, y_lo), by Dot2, not renormalised. Scalars and pairs passed by
+  // value: a Vector3Pair here went through the stack, stored in pieces and reloaded whole (no
+  // store forwarding).
   const auto dot2 = [nx, ny, nz](DoubleDouble yx, DoubleDouble yy, DoubleDouble yz) RAYFORM_INLINE_LAMBDA {
     const DoubleDouble p0 = two_product(nx.hi, yx.hi), p1 = two_product(ny.hi, yy.hi), p2 = two_product(nz.hi, yz.hi);
     const DoubleDouble first = two_sum(p0.hi, p1.hi), sum = two_sum(first.hi, p2.hi);
     const double lo = ((first.lo + sum.lo) + ((p0.lo + p1.lo) + p2.lo)) +
                       ((nx.hi * yx.lo + nx.lo * yx.hi) + (ny.hi * yy.lo + ny.lo * yy.hi) + (nz.hi * yz.lo + nz.lo * yz.hi));
-    return two_sum(sum.hi, lo);
+    return DoubleDouble{sum.hi, lo};
   };
-  const double offset = side * height;
-  const auto to_face = [&](int i) RAYFORM_INLINE_LAMBDA {  // q_i − o_i = (c_i − o_i) + side·height·a_axis,i
-    const DoubleDouble shifted = two_sum(f(i, 3), -ray.origin[i]);
-    if constexpr (Offset) {
-      const DoubleDouble sum = two_sum(shifted.hi, offset * f(i, axis));
-      return DoubleDouble{sum.hi, sum.lo + shifted.lo};
-    } else {
-      return shifted;
-    }
-  };
-  const DoubleDouble numerator = dot2(to_face(0), to_face(1), to_face(2));
+  DoubleDouble numerator = dot2(two_sum(f(0, 3), -ray.origin.x()), two_sum(f(1, 3), -ray.origin.y()),
+                                two_sum(f(2, 3), -ray.origin.z()));
+  if constexpr (Offset) {
+    const double offset = side * height;  // ±1: the products below are exact
+    const DoubleDouble sum = two_sum(numerator.hi, offset * plane.det.hi);
+    numerator = {sum.hi, numerator.lo + (sum.lo + offset * plane.det.lo)};
+  }
   const DoubleDouble denominator = dot2({ray.direction.x(), 0.0}, {ray.direction.y(), 0.0}, {ray.direction.z(), 0.0});
   const auto in_range = [](double x) RAYFORM_INLINE_LAMBDA {
     return std::abs(x) >= 0x1p-900 && std::abs(x) <= 0x1p900;
   };
-  if (!in_range(numerator.hi) || !in_range(denominator.hi)) return std::nullopt;
+  if (!in_range(numerator.hi + numerator.lo) || !in_range(denominator.hi)) return std::nullopt;
+  const double reciprocal = 1 / denominator.hi;
+  const auto correction = [&](double start) RAYFORM_INLINE_LAMBDA {
+    const double remainder = std::fma(-start, denominator.hi, numerator.hi);
+    return ((remainder + numerator.lo) - start * denominator.lo) * reciprocal;
+  };
+  double step = correction(t0);
+  if (!(std::abs(step) <= 0x1p-30 * std::abs(t0))) {
+    t0 = (numerator.hi + numerator.lo) / denominator.hi;
+    step = correction(t0);
+  }
   WorldFaceCrossing crossing;
-  const double t0 = numerator.hi / denominator.hi, reciprocal = 1 / denominator.hi;
-  const double remainder = std::fma(-t0, denominator.hi, numerator.hi);
-  crossing.t = t0 + ((remainder + numerator.lo) - t0 * denominator.lo) * reciprocal;
-  // Its sign only: A is far from singular (det = n·a_axis).
-  const double det = (nx.hi * f(0, axis) + ny.hi * f(1, axis)) + nz.hi * f(2, axis);
-  const double outward = det < 0 ? -side : side;
-  crossing.normal = unit_vector({outward * (nx.hi + nx.lo), outward * (ny.hi + ny.lo), outward * (nz.hi + nz.lo)});
+  crossing.t = t0 + step;
+  crossing.normal = side * plane.outward;
   return crossing;
 }
 
+/// The face planes of an unprepared instance: each formed on a face hit, in face_hit_in_world.
+struct UnpreparedFaces {};
+
 /// A fast hit `found` on a face or cap of the object ray `r`, under a linear transform: t from
-/// the face's world-space plane (world_face_crossing) and the object point on `r` at that t,
-/// on the face exactly; or, where that declines, refined_hit. Out of line: inline, the larger
-/// intersect_accurate made the plane's identity query slower (12.6 → 15.0 ns, rayform bench,
-/// interleaved).
-template <class Shape>
-[[gnu::noinline]] std::optional<Hit> face_hit_in_world(const Instance<Shape>& instance, const Ray& ray, const Ray& r,
-                                                       const PartHit& found) {
+/// the hit face's world-space plane (world_face_crossing), read from the instance's prepared
+/// `faces` or, for UnpreparedFaces, formed here by the same function (so the answers agree bit
+/// for bit), and the object point on `r` at that t, on the face exactly; or, where that
+/// declines, refined_hit. Out of line: inline, the larger intersect_accurate made the plane's
+/// identity query slower (12.6 → 15.0 ns, rayform bench, interleaved).
+template <class Shape, class Faces>
+[[gnu::noinline]] std::optional<Hit> face_hit_in_world(const Instance<Shape>& instance, const Faces& faces,
+                                                       const Ray& ray, const Ray& r, const PartHit& found) {
   const Transform& m = instance.world_from_object;
-  // The axis and whether the face is off the centre as constants: with them read at run time
-  // the plane's rigid query took 43.0 ns against 36.5 (rayform bench, interleaved).
-  const auto crossing = [&]() RAYFORM_INLINE_LAMBDA {
-    if constexpr (std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {
-      return world_face_crossing<2, false>(m, ray, 1, 0);
+  // The axis and whether the face is off the centre as constants: with the axis read at run
+  // time the plane's rigid query took 43.0 ns against 36.5 (rayform bench, interleaved).
+  const auto cross = [&](auto axis) RAYFORM_INLINE_LAMBDA {
+    constexpr int Axis = decltype(axis)::value;
+    constexpr bool offset = k_offset_faces<Shape>;
+    if constexpr (std::is_same_v<Faces, UnpreparedFaces>) {
+      return world_face_crossing<offset>(face_plane<Axis, offset>(m), m, ray, found.side, found.height, found.hit.t);
     } else {
+      return world_face_crossing<offset>(faces[k_face_axes<Shape> == 3 ? Axis : 0], m, ray, found.side, found.height,
+                                         found.hit.t);
+    }
+  };
+  const auto crossing = [&]() RAYFORM_INLINE_LAMBDA -> std::optional<WorldFaceCrossing> {
+    if constexpr (k_face_axes<Shape> == 3) {
       switch (found.axis) {
-        case 0: return world_face_crossing<0, true>(m, ray, found.side, found.height);
-        case 1: return world_face_crossing<1, true>(m, ray, found.side, found.height);
-        default: return world_face_crossing<2, true>(m, ray, found.side, found.height);
+        case 0: return cross(std::integral_constant<int, 0>{});
+        case 1: return cross(std::integral_constant<int, 1>{});
+        default: return cross(std::integral_constant<int, 2>{});
       }
+    } else if constexpr (k_face_axes<Shape> == 1) {
+      return cross(std::integral_constant<int, 2>{});
+    } else {
+      return std::nullopt;  // no faces: the sphere and the mesh never come here
     }
   }();
   if (!crossing) {
@@ -585,6 +670,35 @@ template <class Shape>
   return Hit{crossing->t, at(ray, crossing->t), crossing->normal, object_point};
 }
 
+/// intersect_accurate, with the instance's face planes prepared or (null) not. One function
+/// for both: with one for each, GCC stopped inlining the disk's intersect into the prepared
+/// one, and its identity query took 18.9 ns against 15.8 (rayform bench, interleaved).
+template <class Shape>
+std::optional<Hit> accurate_query(const Instance<Shape>& instance, const FacePlanes<Shape>* planes, const Ray& ray) {
+  const Transform& m = instance.world_from_object;
+  const bool linear = m.kind() != TransformKind::identity && m.kind() != TransformKind::translation;
+  const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
+  if (!(r.origin.squaredNorm() <= k_recentring_distance * k_recentring_distance)) {
+    return detail::intersect_accurate_far(instance, ray);
+  }
+  const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, r);
+  if (!found) return std::nullopt;
+  if (found->kind == detail::PartKind::face && linear) {
+    return planes ? face_hit_in_world(instance, *planes, ray, r, *found)
+                  : face_hit_in_world(instance, UnpreparedFaces{}, ray, r, *found);
+  }
+  if (found->kind == detail::PartKind::face) {
+    if (m.kind() == TransformKind::identity && found->height == 0) {
+      // The plane's and the disk's t under the identity: (0 − o_z)/v_z of the world ray
+      // itself, one correctly rounded division of exact numbers, so already the double nearest
+      // the exact t.
+      return Hit{found->hit.t, at(ray, found->hit.t), found->hit.normal, found->hit.point};
+    }
+    return detail::face_hit_by_division(instance, ray, *found);
+  }
+  return detail::refined_hit(instance, ray, *found, detail::object_point_pair(m, ray, found->hit.t, r),
+                             {r.direction, Eigen::Vector3d::Zero()}, 0);
+}
 }  // namespace detail
 
 /// Accurate mode, world space: the closest hit with t within about one ulp of the exact t and
@@ -600,28 +714,29 @@ template <class Shape>
 /// a few ulps of t). See detail::refined_hit. Hits on a face or cap (the plane, the disk,
 /// the box's faces, the caps of the cylinder and the cone) under rigid, similarity and affine
 /// transforms take t from the face's world-space plane instead (detail::world_face_crossing).
+/// Prepare once with `prepare_accurate` when a transform serves many rays: the face planes
+/// are then not formed on every face hit.
 template <class Shape>
 std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray& ray) {
-  const Transform& m = instance.world_from_object;
-  const bool linear = m.kind() != TransformKind::identity && m.kind() != TransformKind::translation;
-  const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
-  if (!(r.origin.squaredNorm() <= k_recentring_distance * k_recentring_distance)) {
-    return detail::intersect_accurate_far(instance, ray);
-  }
-  const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, r);
-  if (!found) return std::nullopt;
-  if (found->kind == detail::PartKind::face && linear) return detail::face_hit_in_world(instance, ray, r, *found);
-  if (found->kind == detail::PartKind::face) {
-    if (m.kind() == TransformKind::identity && found->height == 0) {
-      // The plane's and the disk's t under the identity: (0 − o_z)/v_z of the world ray
-      // itself, one correctly rounded division of exact numbers, so already the double nearest
-      // the exact t.
-      return Hit{found->hit.t, at(ray, found->hit.t), found->hit.normal, found->hit.point};
-    }
-    return detail::face_hit_by_division(instance, ray, *found);
-  }
-  return detail::refined_hit(instance, ray, *found, detail::object_point_pair(m, ray, found->hit.t, r),
-                             {r.direction, Eigen::Vector3d::Zero()}, 0);
+  return detail::accurate_query(instance, nullptr, ray);
+}
+
+/// An instance prepared for accurate queries: the world-space planes of its shape's faces
+/// (detail::face_plane: a cross product of two of A's columns and det A, as pairs) formed
+/// once, here, rather than on every face hit. Its answers are those of the unprepared
+/// instance, bit for bit.
+template <class Shape>
+struct AccurateInstance {
+  Instance<Shape> instance;
+  detail::FacePlanes<Shape> faces;
+};
+template <class Shape>
+AccurateInstance<Shape> prepare_accurate(const Instance<Shape>& instance) {
+  return {instance, detail::face_planes<Shape>(instance.world_from_object)};
+}
+template <class Shape>
+std::optional<Hit> intersect_accurate(const AccurateInstance<Shape>& prepared, const Ray& ray) {
+  return detail::accurate_query(prepared.instance, &prepared.faces, ray);
 }
 
 }  // namespace rayform
