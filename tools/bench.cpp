@@ -103,10 +103,14 @@ std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
                    for (std::size_t i = 0; i < rays->size(); ++i) sink += occluded((*instances)[i], (*rays)[i]);
                    return sink;
                  }});
+  // Accurate queries on prepared instances (prepare_accurate: the face planes, once), as a
+  // scene would hold them.
+  auto accurate = std::make_shared<std::vector<AccurateInstance<Shape>>>();
+  for (const Instance<Shape>& instance : *instances) accurate->push_back(prepare_accurate(instance));
   out.push_back({"accurate", "intersect", [=] {
                    double sink = 0;
                    for (std::size_t i = 0; i < rays->size(); ++i) {
-                     sink += sum_hits(intersect_accurate((*instances)[i], (*rays)[i]));
+                     sink += sum_hits(intersect_accurate((*accurate)[i], (*rays)[i]));
                    }
                    return sink;
                  }});
