@@ -1,6 +1,8 @@
 // Property suite: the fast kernel agrees with the exact reference within the derived bounds.
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <rapidcheck/catch.h>
+#include <tuple>
 
 #include "check.hpp"
 #include "generators.hpp"
@@ -112,8 +114,9 @@ TEST_CASE("Properties, certified decisions equal the reference's and its enclosu
 
 TEST_CASE("Properties, the accurate mode is faithful where the case is decided", "[properties][reference]") {
   // Transforms of every kind the accurate mode has its own path for: the seed order (rigid,
-  // similarity or affine: the refined object point), a translation alone and the identity (the
-  // pairs, and the faces' division with its remainder).
+  // similarity or affine: the refined object point, and the faces' world-space planes), a
+  // translation alone and the identity (the pairs, and the faces' division with its
+  // remainder). Each case also through a prepared instance, which must answer alike, bit for bit.
   const auto transforms = rc::gen::oneOf(
       seed_order_transform(),
       rc::gen::map(rc::gen::tuple(uniform(-1e6, 1e6), uniform(-1e6, 1e6), uniform(-1e6, 1e6)),
@@ -127,18 +130,23 @@ TEST_CASE("Properties, the accurate mode is faithful where the case is decided",
     // The mode's promise covers well-conditioned cases: answers known by construction, with the
     // object-space line's error below half the margin.
     RC_PRE(decided(c.kind) && within_margin(c.built.transform, c.ray));
-    const auto [exact, accurate] = std::visit(
+    const auto [exact, accurate, prepared] = std::visit(
         [&](const auto& s) {
-          return std::make_pair(reference::intersect(s, c.built.transform, c.ray),
-                                intersect_accurate(Instance{s, c.built.transform}, c.ray));
+          const Instance instance{s, c.built.transform};
+          return std::make_tuple(reference::intersect(s, c.built.transform, c.ray), intersect_accurate(instance, c.ray),
+                                 intersect_accurate(prepare_accurate(instance), c.ray));
         },
         c.shape);
     RC_LOG() << c.shape_name << " " << to_string(c.kind) << " " << to_string(c.built.transform.kind()) << "\n"
              << c.built.transform.world_from_object() << "\norigin " << c.ray.origin.transpose() << " direction "
              << c.ray.direction.transpose() << "\n";
     RC_ASSERT(accurate.has_value() == exact.hit.has_value());
+    // A prepared instance (the face planes formed once) answers as the unprepared one.
+    RC_ASSERT(prepared.has_value() == accurate.has_value());
     if (!exact.hit) return;
-    RC_LOG() << "t " << accurate->t << " exact " << exact.hit->rounded.t << "\n";
+    RC_LOG() << "t " << accurate->t << " exact " << exact.hit->rounded.t << " prepared " << prepared->t << "\n";
     RC_ASSERT(ulp_distance(accurate->t, exact.hit->rounded.t) <= 1U);
+    RC_ASSERT(std::memcmp(&prepared->t, &accurate->t, sizeof(double)) == 0);
+    RC_ASSERT(std::memcmp(prepared->normal.data(), accurate->normal.data(), 3 * sizeof(double)) == 0);
   });
 }

@@ -530,7 +530,8 @@ RAYFORM_INLINE FacePlane face_plane(const Transform& m) {
 /// z = 0 of the plane and the disk, the caps z = ±1 of the cylinder and the base of the cone;
 /// none for the sphere and the mesh (whose triangles take the object-space path).
 template <class Shape>
-inline constexpr int k_face_axes = std::is_same_v<Shape, Box> ? 3 : std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Mesh> ? 0 : 1;
+inline constexpr int k_face_axes =
+    std::is_same_v<Shape, Box> ? 3 : std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Mesh> ? 0 : 1;
 
 /// The face planes of an instance's shape under its transform (unused under identity and
 /// translation, whose faces take face_hit_by_division): index `axis` for the box, 0 (axis 2)
@@ -554,7 +555,7 @@ FacePlanes<Shape> face_planes(const Transform& m) {
 
 /// A face or cap side·p_axis = height (side = ±1, height 0 or 1; the plane and the disk are
 /// axis 2, height 0) of M = (A, c) crossed in world space: its plane n·(x − c) =
-/// side·height·det A (face_plane) gives t* = N/D with N = n·(c − o) − side·height·det A and
+/// side·height·det A (face_plane) gives t* = N/D with N = n·(c − o) + side·height·det A and
 /// D = n·d, and needs no inverse, and no object ray, at all:
 /// - c − o exactly as pairs, by TwoSum;
 /// - N and D by Dot2 over the pairs, neither renormalised (side·height·det A is ±det A or 0,
