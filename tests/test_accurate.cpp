@@ -162,10 +162,10 @@ TEST_CASE("Accurate, prepared instances answer as unprepared ones, bit for bit",
   // prepare_accurate forms the face planes once; an unprepared instance forms the hit face's
   // plane by the same function on every face hit. Every family, the ill-conditioned ones
   // included, since the claim is identity, not accuracy. Coverage: the face hits under linear
-  // transforms, the only answers the prepared planes reach.
-  for (const std::string& family : cases::suite_names()) {
-    for (const std::string& shape : cases::shape_names()) {
-      long face_hits = 0;
+  // transforms over all the families, the only answers the prepared planes reach.
+  for (const std::string& shape : cases::shape_names()) {
+    long face_hits = 0;
+    for (const std::string& family : cases::suite_names()) {
       for (const cases::Case& c : cases::suite_cases(family, shape, 200, 20261217)) {
         std::visit(
             [&](const auto& s) {
@@ -176,15 +176,16 @@ TEST_CASE("Accurate, prepared instances answer as unprepared ones, bit for bit",
               REQUIRE(identical(prepared, unprepared));
               const bool linear = c.transform.kind() != TransformKind::identity &&
                                   c.transform.kind() != TransformKind::translation;
-              if (prepared && linear && (prepared->object_point.array().abs() == 1).any()) ++face_hits;
-              if (prepared && linear && (shape == "plane" || shape == "disk")) ++face_hits;
+              const bool flat = shape == "plane" || shape == "disk";
+              if (prepared && linear && (flat || (prepared->object_point.array().abs() == 1).any())) ++face_hits;
             },
             c.shape);
       }
-      if (family == "benign" && shape != "sphere" && shape != "mesh") {
-        CHECK(face_hits >= (shape == "cylinder" || shape == "cone" ? 20 : 50));  // coverage only: the caps get fewer
-      }
     }
+    // Coverage only: measured 1024, 914, 941, 256 and 219 with GCC 12 for the plane, the disk,
+    // the box, the cylinder and the cone, and 1024, 904, 944, 252 and 188 with Clang 14, whose
+    // build draws somewhat different random suites; the caps get fewer.
+    if (shape != "sphere" && shape != "mesh") CHECK(face_hits >= (shape == "cylinder" || shape == "cone" ? 100 : 400));
   }
 }
 
