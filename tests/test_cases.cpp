@@ -1,8 +1,11 @@
 // The eval contract: one answer per line in order, bad lines answered with errors, exact numbers.
 #include <catch2/catch.hpp>
 #include <cstring>
+#include <map>
 #include <sstream>
+#include <utility>
 
+#include "bench.hpp"
 #include "cases.hpp"
 #include "variants.hpp"
 
@@ -210,3 +213,38 @@ TEST_CASE("Eval, out of the double modes' range: fast and accurate refuse, certi
   CHECK(answer["t"] == 1e250 - 1);  // the double nearest 10^250 − 1 is 10^250's
   CHECK(answer["exact_fallback"] == true);
 }
+
+#ifdef RAYFORM_HAVE_REFERENCE
+// `rayform bench` states issue 6's cost goals from its own rows: each primitive and transform
+// kind's accurate and certified intersect times over fast's, in the same run.
+TEST_CASE("bench: the cost against fast is each mode's intersect time over fast's, from the same rows") {
+  cases::BenchOptions options;
+  options.primitive = "disk";
+  options.seconds = 0.01;
+  options.rays = 64;
+  options.json = true;
+  std::ostringstream out;
+  cases::run_bench(options, out);
+  const json bench = json::parse(out.str());
+  std::map<std::pair<std::string, std::string>, double> ns;  // (transform, variant) -> ns per ray
+  for (const json& row : bench["results"]) {
+    if (row["query"] == "intersect") ns[{row["transform"], row["variant"]}] = row["ns_per_ray"].get<double>();
+  }
+  const json& costs = bench["cost_against_fast"];
+  REQUIRE(costs.size() == 5);  // one per transform kind
+  for (const json& cost : costs) {
+    const std::string kind = cost["transform"];
+    CHECK(cost["primitive"] == "disk");
+    REQUIRE(ns.at({kind, "fast"}) > 0);
+    CHECK(cost["accurate"].get<double>() == ns.at({kind, "accurate"}) / ns.at({kind, "fast"}));
+    CHECK(cost["certified"].get<double>() == ns.at({kind, "certified"}) / ns.at({kind, "fast"}));
+  }
+
+  options.json = false;
+  std::ostringstream text;
+  cases::run_bench(options, text);
+  CHECK(text.str().find("cost against fast, intersect, this run") != std::string::npos);
+  CHECK(text.str().find("accurate <= 2x fast in ") != std::string::npos);
+  CHECK(text.str().find(" of 5 rows; certified <= 1.3x fast in ") != std::string::npos);
+}
+#endif

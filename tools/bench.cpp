@@ -510,6 +510,42 @@ std::vector<Result> bench_scenes(const BenchOptions& options, std::mt19937_64& r
   return results;
 }
 
+/// Issue 6's cost goals for the accurate and certified modes, against fast on the same rays.
+constexpr double k_accurate_cost_goal = 2.0, k_certified_cost_goal = 1.3;
+
+/// A primitive and transform kind's accurate and certified intersect times over fast's, from
+/// the same run (0 where that mode has no row).
+struct CostRatio {
+  std::string primitive, transform;
+  double accurate = 0, certified = 0;
+};
+
+std::vector<CostRatio> cost_ratios(const std::vector<Result>& results) {
+  const auto ns = [&](const std::string& primitive, const std::string& transform, const std::string& variant) {
+    for (const Result& r : results) {
+      if (r.scene.empty() && r.primitive == primitive && r.transform == transform && r.variant == variant &&
+          r.query == "intersect") {
+        return r.ns_per_ray;
+      }
+    }
+    return 0.0;
+  };
+  std::vector<CostRatio> ratios;
+  for (const Result& r : results) {
+    if (!r.scene.empty() || r.variant != "fast" || r.query != "intersect" || !(r.ns_per_ray > 0)) continue;
+    ratios.push_back({r.primitive, r.transform, ns(r.primitive, r.transform, "accurate") / r.ns_per_ray,
+                      ns(r.primitive, r.transform, "certified") / r.ns_per_ray});
+  }
+  return ratios;
+}
+
+/// How many of `ratios` meet each goal, as "N of M".
+std::string goal_count(const std::vector<CostRatio>& ratios, double CostRatio::*mode, double goal) {
+  std::size_t met = 0;
+  for (const CostRatio& c : ratios) met += c.*mode > 0 && c.*mode <= goal;
+  return fmt::format("{} of {}", met, ratios.size());
+}
+
 }  // namespace
 
 void run_bench(const BenchOptions& options, std::ostream& out) {
@@ -550,6 +586,11 @@ void run_bench(const BenchOptions& options, std::ostream& out) {
       if (r.query == "intersect") row["normal_rad_max"] = r.error.normal_radians_max;
       json["results"].push_back(std::move(row));
     }
+    json["cost_against_fast"] = nlohmann::ordered_json::array();
+    for (const CostRatio& c : cost_ratios(results)) {
+      json["cost_against_fast"].push_back(
+          {{"primitive", c.primitive}, {"transform", c.transform}, {"accurate", c.accurate}, {"certified", c.certified}});
+    }
     out << json.dump(2) << '\n';
     return;
   }
@@ -568,6 +609,16 @@ void run_bench(const BenchOptions& options, std::ostream& out) {
                r.ns_per_ray, r.error.hit_miss_wrong,
                r.query != "occluded" ? fmt::format("{}", r.error.t_ulp_quantile(0.99)) : std::string("-"), r.rounds);
   }
+  const std::vector<CostRatio> ratios = cost_ratios(results);
+  if (ratios.empty()) return;
+  fmt::print(out, "\ncost against fast, intersect, this run (accurate ns / fast ns, certified ns / fast ns)\n");
+  fmt::print(out, "{:<10}{:<12}{:>10}{:>11}\n", "primitive", "transform", "accurate", "certified");
+  for (const CostRatio& c : ratios) {
+    fmt::print(out, "{:<10}{:<12}{:>10.2f}{:>11.2f}\n", c.primitive, c.transform, c.accurate, c.certified);
+  }
+  fmt::print(out, "accurate <= {}x fast in {} rows; certified <= {}x fast in {} rows\n", k_accurate_cost_goal,
+             goal_count(ratios, &CostRatio::accurate, k_accurate_cost_goal), k_certified_cost_goal,
+             goal_count(ratios, &CostRatio::certified, k_certified_cost_goal));
 }
 
 }  // namespace rayform::cases
