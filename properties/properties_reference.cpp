@@ -147,6 +147,8 @@ TEST_CASE("Properties, the accurate mode is faithful where the case is decided",
     RC_LOG() << "t " << accurate->t << " exact " << exact.hit->rounded.t << " prepared " << prepared->t << "\n";
     RC_ASSERT(ulp_distance(accurate->t, exact.hit->rounded.t) <= 1U);
     RC_ASSERT(std::memcmp(&prepared->t, &accurate->t, sizeof(double)) == 0);
+    RC_ASSERT(std::memcmp(prepared->point.data(), accurate->point.data(), 3 * sizeof(double)) == 0);
     RC_ASSERT(std::memcmp(prepared->normal.data(), accurate->normal.data(), 3 * sizeof(double)) == 0);
+    RC_ASSERT(std::memcmp(prepared->object_point.data(), accurate->object_point.data(), 3 * sizeof(double)) == 0);
   });
 }
