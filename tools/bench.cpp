@@ -67,6 +67,24 @@ std::vector<Case> bench_cases(const std::string& primitive, TransformKind kind, 
   return cases;
 }
 
+/// A value that depends on every field of a hit (t, both points, the normal), so that a timed
+/// loop adding it up cannot drop any of them: the sum is a tree of independent additions, and
+/// only its one addition to the loop's total waits for the previous ray. (Until 2026-12-13 the
+/// loops added t + normal.x only, so the compiler dropped the world point, the object point
+/// where the normal did not need it, and the certified enclosure: see docs/performance.md.)
+template <class H>
+double checksum(const H& h) {
+  return double(h.t) + ((double(h.point.x()) + double(h.point.y())) + (double(h.point.z()) + double(h.normal.x()))) +
+         ((double(h.normal.y()) + double(h.normal.z())) +
+          (double(h.object_point.x()) + (double(h.object_point.y()) + double(h.object_point.z()))));
+}
+template <class H>
+double checksum(const std::optional<H>& h) {
+  return h ? checksum(*h) : 0.0;
+}
+/// A certified answer's, with its enclosure.
+double checksum(const CertifiedAnswer& a) { return a.hit ? checksum(*a.hit) + (a.t_lo + a.t_hi) : 0.0; }
+
 /// A timed loop over every ray of a group; it returns a value that depends on every answer, or
 /// stores every answer in memory that outlives it, so nothing the query computes can be
 /// optimised away.
@@ -83,11 +101,10 @@ std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
     instances->push_back({shape, c.transform});
     rays->push_back(c.ray);
   }
-  const auto sum_hits = [](const auto& hit) { return hit ? hit->t + hit->normal.x() : 0.0; };
   std::vector<Task> out;
   out.push_back({"fast", "intersect", [=] {
                    double sink = 0;
-                   for (std::size_t i = 0; i < rays->size(); ++i) sink += sum_hits(intersect((*instances)[i], (*rays)[i]));
+                   for (std::size_t i = 0; i < rays->size(); ++i) sink += checksum(intersect((*instances)[i], (*rays)[i]));
                    return sink;
                  }});
   out.push_back({"fast", "t", [=] {
@@ -110,7 +127,7 @@ std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
   out.push_back({"accurate", "intersect", [=] {
                    double sink = 0;
                    for (std::size_t i = 0; i < rays->size(); ++i) {
-                     sink += sum_hits(intersect_accurate((*accurate)[i], (*rays)[i]));
+                     sink += checksum(intersect_accurate((*accurate)[i], (*rays)[i]));
                    }
                    return sink;
                  }});
@@ -121,14 +138,14 @@ std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
   out.push_back({"certified", "intersect", [=] {
                    double sink = 0;
                    for (std::size_t i = 0; i < rays->size(); ++i) {
-                     sink += sum_hits(intersect_certified((*certified)[i], (*rays)[i]).hit);
+                     sink += checksum(intersect_certified((*certified)[i], (*rays)[i]));
                    }
                    return sink;
                  }});
   out.push_back({"seed", "intersect", [=] {
                    double sink = 0;
                    for (std::size_t i = 0; i < rays->size(); ++i) {
-                     sink += sum_hits(baseline::intersect_seed((*instances)[i], (*rays)[i]));
+                     sink += checksum(baseline::intersect_seed((*instances)[i], (*rays)[i]));
                    }
                    return sink;
                  }});
@@ -136,7 +153,7 @@ std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
     out.push_back({"textbook", "intersect", [=] {
                      double sink = 0;
                      for (std::size_t i = 0; i < rays->size(); ++i) {
-                       sink += sum_hits(baseline::intersect_textbook((*instances)[i], (*rays)[i]));
+                       sink += checksum(baseline::intersect_textbook((*instances)[i], (*rays)[i]));
                      }
                      return sink;
                    }});
@@ -148,7 +165,7 @@ std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
                      double sink = 0;
                      for (std::size_t i = 0; i < rays->size(); ++i) {
                        const auto hit = baseline::intersect_float((*floats)[i], (*rays)[i]);
-                       sink += hit ? double(hit->t + hit->normal.x()) : 0.0;
+                       sink += checksum(hit);
                      }
                      return sink;
                    }});
@@ -166,7 +183,7 @@ std::vector<Task> tasks(const Shape& shape, const std::vector<Case>& cases) {
     for (const Case& c : cases) scenes->emplace_back(c.shape, c.transform);
     out.push_back({"embree", "intersect", [=] {
                      double sink = 0;
-                     for (std::size_t i = 0; i < rays->size(); ++i) sink += sum_hits((*scenes)[i].intersect((*rays)[i]));
+                     for (std::size_t i = 0; i < rays->size(); ++i) sink += checksum((*scenes)[i].intersect((*rays)[i]));
                      return sink;
                    }});
     out.push_back({"embree", "occluded", [=] {
@@ -343,7 +360,7 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
                               double sink = 0;
                               for (const Ray& r : *set_rays) {
                                 const auto h = scalar_nearest(r);
-                                sink += h ? h->t + h->normal.x() : 0.0;
+                                sink += checksum(h);
                               }
                               return sink;
                             }};
@@ -351,7 +368,7 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
                             double sink = 0;
                             for (const Ray& r : *set_rays) {
                               const auto h = intersect_nearest(*set, r);
-                              sink += h ? h->hit.t + h->hit.normal.x() : 0.0;
+                              sink += h ? checksum(h->hit) : 0.0;
                             }
                             return sink;
                           }};
@@ -472,7 +489,7 @@ std::vector<Result> bench_scenes(const BenchOptions& options, std::mt19937_64& r
         double sink = 0;
         for (const Ray& r : *rays) {
           const std::optional<Hit> h = query(r);
-          sink += h ? h->t + 1 : 0.0;
+          sink += checksum(h);
         }
         return sink;
       });
@@ -490,7 +507,7 @@ std::vector<Result> bench_scenes(const BenchOptions& options, std::mt19937_64& r
     add("rayform-tbb", "intersect",
         [=] {
           double sink = 0;
-          for (const auto& h : intersect_parallel(*scene, *rays)) sink += h ? h->hit.t + 1 : 0.0;
+          for (const auto& h : intersect_parallel(*scene, *rays)) sink += h ? checksum(h->hit) : 0.0;
           return sink;
         },
         parallel);
