@@ -3,6 +3,7 @@
 // it cannot. docs/input.md states the same, case by case.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 
 #include "check.hpp"
 #include "rayform_testing/fast_bounds.hpp"
@@ -154,5 +155,28 @@ TEST_CASE("Extreme, subnormal components beside normal ones are answered right",
     REQUIRE(a.exact.hit.has_value());
     const cases::Case c{nullptr, shape, m, ray};
     require_every_mode_right(a, c);
+  }
+}
+
+TEST_CASE("Extreme, a sphere hit whose point cancels to the centre still has a unit normal", "[extreme]") {
+  // Found by the fuzz target (fuzz/corpus/kernel/cancelled-point): a sphere of radius 1e-300
+  // seen from 1.35e-232 along its axis, 1.35e68 radii away. In object space o + t·v cancels to
+  // exactly 0, which gave every mode a NaN normal; unit_sphere_normal takes −v there.
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix.topLeftCorner<3, 3>() *= 1e-300;
+  const Transform m = Transform::from_matrix(matrix);
+  const Ray ray{{0, 0, 1.347997333357532e-232}, {0, 0, -1e-300}};
+  REQUIRE_FALSE(range_error(m, ray).has_value());
+  const Instance<Sphere> instance{Sphere{}, m};
+  const Ray object_ray = to_object_space(m, ray);
+  const std::optional<double> t = unit_sphere_nearest_root(object_ray.origin, object_ray.direction, 0.0,
+                                                           std::numeric_limits<double>::infinity());
+  REQUIRE(t.has_value());
+  REQUIRE(at(object_ray, *t) == Eigen::Vector3d::Zero());  // the case itself: the point cancelled
+  const CertifiedAnswer certified = intersect_certified(certify(instance), ray);
+  for (const std::optional<Hit>& hit : {intersect(instance, ray), intersect_accurate(instance, ray), certified.hit}) {
+    REQUIRE(hit.has_value());
+    CHECK(std::abs(hit->normal.norm() - 1) <= 8 * unit_roundoff<double>);
+    CHECK(hit->normal.z() > 0);  // −v: facing the ray, which comes down the z axis
   }
 }

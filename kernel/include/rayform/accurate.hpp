@@ -362,7 +362,9 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   Eigen::Vector3d object_point;
   for (int i = 0; i < 3; ++i) object_point[i] = (p.hi[i] - delta * v[i]) + p.lo[i];
   Eigen::Vector3d g = part_gradient(general, found, object_point);
-  if (found.kind == PartKind::cone_side && g.isZero(0.0)) g = found.hit.normal;  // the cone's apex: the kernel's normal
+  // The cone's apex, or a sphere point that cancelled to zero (an origin beyond about 2^53
+  // radii, unit_sphere_normal): the kernel's normal.
+  if ((found.kind == PartKind::cone_side || found.kind == PartKind::sphere) && g.isZero(0.0)) g = found.hit.normal;
   if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
     if (found.kind == PartKind::face) return Hit{t, at(ray, t), g, object_point};  // ±e_axis: unit
     if (found.kind == PartKind::sphere) {

@@ -135,6 +135,13 @@ inline std::optional<ObjectHit<Ball>> ball_intersect(const Mesh& mesh, const Bas
 
 inline Eigen::Vector3d mids(const Vector3<Ball>& v) { return {v[0].m, v[1].m, v[2].m}; }
 
+/// An object normal n, or −v where n is exactly zero: a point that cancelled onto the sphere's
+/// centre or the cylinder's axis (an origin beyond about 2^53 object units), as
+/// unit_sphere_normal does for the fast kernel. Normals are not certified; this keeps them unit.
+inline Eigen::Vector3d nonzero_normal(const Eigen::Vector3d& n, const Eigen::Vector3d& v) {
+  return n.isZero(0.0) ? Eigen::Vector3d(-v) : n;
+}
+
 template <class Shape>
 Eigen::Vector3d shape_face_normal(const Shape&, std::size_t) {
   return Eigen::Vector3d::UnitZ();
@@ -194,7 +201,7 @@ template <class Shape>
   if (!(t < ray.t_max)) t = std::nextafter(ray.t_max, ray.t_min);
   const ObjectRayPair r = object_ray_pair(m, ray);
   const Eigen::Vector3d p = (r.origin.hi + r.origin.lo) + t * (r.direction.hi + r.direction.lo);
-  answer.hit = Hit{t, at(ray, t), normal_to_world(m, part_normal(instance.shape, e.part, p)), p};
+  answer.hit = Hit{t, at(ray, t), normal_to_world(m, nonzero_normal(part_normal(instance.shape, e.part, p), r.direction.hi)), p};
   return answer;
 }
 }  // namespace detail
@@ -214,7 +221,7 @@ template <class Shape>
     const double t = h->t.m;
     answer.t_lo = h->t.lo();
     answer.t_hi = h->t.hi();
-    answer.hit = Hit{t, at(ray, t), normal_to_world(m, mids(h->normal)), mids(h->point)};
+    answer.hit = Hit{t, at(ray, t), normal_to_world(m, nonzero_normal(mids(h->normal), object_ray.direction)), mids(h->point)};
     return answer;
   } catch (const Undecided&) {
     return certified_by_exact(prepared.instance, ray);

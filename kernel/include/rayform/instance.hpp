@@ -167,7 +167,7 @@ std::optional<Hit> intersect(const Instance<Shape>& instance, const Ray& ray) {
              found->point};
 }
 /// The sphere, the same computation written without the ObjectHit in between (whose normal is
-/// its point): the same answer bit for bit. Forced inline, with the object ray made inline
+/// unit_sphere_normal of its point): the same answer bit for bit. Forced inline, with the object ray made inline
 /// too: out of line, the call and the Ray and Hit passed through memory cost about 20% of
 /// the query (measured in `rayform bench`, 8.4 → 7.1 ns identity, 13.6 → 10.8 ns rigid).
 RAYFORM_INLINE std::optional<Hit> intersect(const Instance<Sphere>& instance, const Ray& ray) {
@@ -176,7 +176,8 @@ RAYFORM_INLINE std::optional<Hit> intersect(const Instance<Sphere>& instance, co
   const std::optional<double> t = unit_sphere_nearest_root(r.origin, r.direction, r.t_min, r.t_max);
   if (!t) return std::nullopt;
   const Eigen::Vector3d point = at(r, *t);
-  return Hit{*t, at(ray, *t), normal_to_world(instance.world_from_object, point), point};
+  return Hit{*t, at(ray, *t), normal_to_world(instance.world_from_object, unit_sphere_normal(point, r.direction)),
+             point};
 }
 
 namespace detail {

@@ -159,7 +159,7 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
   out.t = t;
   out.error = e;
   out.point = at(r, t);
-  out.normal = out.point;
+  out.normal = unit_sphere_normal(out.point, v);  // the fast kernel's object normal
   return out;
 }
 
