@@ -176,6 +176,8 @@ TEST_CASE("Extreme, a sphere hit whose point cancels to the centre still has a u
   const CertifiedAnswer certified = intersect_certified(certify(instance), ray);
   for (const std::optional<Hit>& hit : {intersect(instance, ray), intersect_accurate(instance, ray), certified.hit}) {
     REQUIRE(hit.has_value());
+    // n/|n| rounded: |n|² within 3u, its square root within u more, each division u, and the
+    // check's own norm() about 2u: 8u is the fuzz target's bound for the same invariant.
     CHECK(std::abs(hit->normal.norm() - 1) <= 8 * unit_roundoff<double>);
     CHECK(hit->normal.z() > 0);  // −v: facing the ray, which comes down the z axis
   }
