@@ -161,7 +161,7 @@ TEST_CASE("Extreme, subnormal components beside normal ones are answered right",
 TEST_CASE("Extreme, a sphere hit whose point cancels to the centre still has a unit normal", "[extreme]") {
   // Found by the fuzz target (fuzz/corpus/kernel/cancelled-point): a sphere of radius 1e-300
   // seen from 1.35e-232 along its axis, 1.35e68 radii away. In object space o + t·v cancels to
-  // exactly 0, which gave every mode a NaN normal; unit_sphere_normal takes −v there.
+  // exactly 0, which gave every mode a NaN normal; nonzero_normal takes −v there.
   Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
   matrix.topLeftCorner<3, 3>() *= 1e-300;
   const Transform m = Transform::from_matrix(matrix);
@@ -181,4 +181,81 @@ TEST_CASE("Extreme, a sphere hit whose point cancels to the centre still has a u
     CHECK(std::abs(hit->normal.norm() - 1) <= 8 * unit_roundoff<double>);
     CHECK(hit->normal.z() > 0);  // −v: facing the ray, which comes down the z axis
   }
+}
+
+TEST_CASE("Extreme, a cylinder hit whose point cancels onto the axis still has a unit normal", "[extreme]") {
+  // The sphere's case above on the cylinder's side (fuzz/corpus/kernel/cancelled-axis): radius
+  // 1e-300, seen from 1.35e68 radii out along x. o + t·v cancels to (0, 0, 0) on the axis,
+  // whose side normal (x, y, 0) was zero; nonzero_normal takes −v there.
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix.topLeftCorner<3, 3>() *= 1e-300;
+  const Transform m = Transform::from_matrix(matrix);
+  const Ray ray{{1.347997333357532e-232, 0, 0}, {-1e-300, 0, 0}};
+  REQUIRE_FALSE(range_error(m, ray).has_value());
+  const Instance<Cylinder> instance{Cylinder{}, m};
+  const std::optional<ObjectHit<double>> object_hit = Cylinder{}.intersect(to_object_space(m, ray));
+  REQUIRE(object_hit.has_value());
+  REQUIRE(object_hit->point == Eigen::Vector3d::Zero());  // the case itself: the point cancelled
+  const CertifiedAnswer certified = intersect_certified(certify(instance), ray);
+  for (const std::optional<Hit>& hit : {intersect(instance, ray), intersect_accurate(instance, ray), certified.hit}) {
+    REQUIRE(hit.has_value());
+    CHECK(std::abs(hit->normal.norm() - 1) <= 8 * unit_roundoff<double>);  // the sphere case's 8u
+    CHECK(hit->normal.x() > 0);  // −v: facing the ray, which comes down the x axis
+  }
+}
+
+TEST_CASE("Extreme, a normal whose transform overflows is formed rescaled", "[extreme]") {
+  // Found by the fuzz target (fuzz/corpus/kernel/overflowed-normal): a cone scaled by 1e-300 with
+  // a shear of 2.1e-314 (affine), seen from 1.35e68 object units out. The computed object point
+  // cancels to (2.6e38, 0, 0), off the cone, so the object normal (2x, 2y, (1 − z)/2) is
+  // (5.1e38, 0, 0.5); A = (M⁻¹)ᵀ has entries 1e300, and A·n overflowed to a NaN normal.
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix.topLeftCorner<3, 3>() *= 1e-300;
+  matrix(0, 2) = 2.1219957895e-314;
+  const Transform m = Transform::from_matrix(matrix);
+  REQUIRE(m.kind() == TransformKind::affine);
+  const Ray ray{{0, 0, 1.347997333357532e-232}, {0, 0, -1e-300}};
+  REQUIRE_FALSE(range_error(m, ray).has_value());
+  const Instance<Cone> instance{Cone{}, m};
+  const std::optional<ObjectHit<double>> object_hit = Cone{}.intersect(to_object_space(m, ray));
+  REQUIRE(object_hit.has_value());
+  const Eigen::Vector3d n = object_hit->normal;
+  const Eigen::Matrix3d a = m.object_from_world().topLeftCorner<3, 3>().transpose();
+  REQUIRE_FALSE((a * n).allFinite());  // the case itself: the plain product overflows
+  // The expected direction: A·(n·2^-200), the same product on n scaled exactly by a power of
+  // two, which stays in range here, normalised.
+  const Eigen::Vector3d expected = (a * (n * 0x1p-200)).normalized();
+  const auto check_normal = [&](const Hit& hit) {
+    CHECK(std::abs(hit.normal.norm() - 1) <= 8 * unit_roundoff<double>);  // the sphere case's 8u
+    // Both are A·n rounded in its few operations (A's entries 1e300 and 2e286, so about
+    // 4u per component); the angle between them within 16u covers both.
+    CHECK(hit.normal.cross(expected).norm() <= 16 * unit_roundoff<double>);
+  };
+  const std::optional<Hit> fast = intersect(instance, ray);
+  REQUIRE(fast.has_value());
+  check_normal(*fast);
+  const CertifiedAnswer certified = intersect_certified(certify(instance), ray);
+  REQUIRE(certified.hit.has_value());  // the rationals say the exact ray hits
+  check_normal(*certified.hit);
+  // The accurate mode decides on its recentred ray as the fast kernel does and misses here, a
+  // ray 10⁶⁸ object units out with the cone ~10⁻¹⁴ of a radius across its path: outside its
+  // promise (docs/accuracy.md). A hit from it would have to meet the same bound.
+  if (const std::optional<Hit> accurate = intersect_accurate(instance, ray)) check_normal(*accurate);
+}
+
+TEST_CASE("Extreme, normal_to_world under a scale whose product with the normal overflows", "[extreme]") {
+  // Similarity 1e300 (M's linear part applied) and an object normal of 1e10 along x: the plain
+  // product overflows; the direction is (1e10, 0, 1)·1e300 ∝ (1, 0, 1e-10).
+  const Transform m = Transform::scale({1e300, 1e300, 1e300});
+  REQUIRE(m.kind() == TransformKind::similarity);
+  const Eigen::Vector3d normal = normal_to_world(m, {1e10, 0, 1});
+  const Eigen::Vector3d expected = Eigen::Vector3d(1, 0, 1e-10).normalized();
+  CHECK(std::abs(normal.norm() - 1) <= 8 * unit_roundoff<double>);
+  CHECK((normal - expected).norm() <= 8 * unit_roundoff<double>);  // the same few roundings
+  // Affine, the inverse transposed: scale (1e-300, 1e-300, 2e-300) has inverse entries 1e300
+  // and 5e299, so (1e10, 0, 1) goes to (1e310, 0, 5e299) ∝ (1, 0, 5e-11).
+  const Transform affine = Transform::scale({1e-300, 1e-300, 2e-300});
+  REQUIRE(affine.kind() == TransformKind::affine);
+  const Eigen::Vector3d skewed = normal_to_world(affine, {1e10, 0, 1});
+  CHECK((skewed - Eigen::Vector3d(1, 0, 5e-11).normalized()).norm() <= 8 * unit_roundoff<double>);
 }

@@ -362,9 +362,9 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   Eigen::Vector3d object_point;
   for (int i = 0; i < 3; ++i) object_point[i] = (p.hi[i] - delta * v[i]) + p.lo[i];
   Eigen::Vector3d g = part_gradient(general, found, object_point);
-  // The cone's apex, or a sphere point that cancelled to zero (an origin beyond about 2^53
-  // radii, unit_sphere_normal): the kernel's normal.
-  if ((found.kind == PartKind::cone_side || found.kind == PartKind::sphere) && g.isZero(0.0)) g = found.hit.normal;
+  // The cone's apex, or a sphere or cylinder point that cancelled onto the centre or the axis
+  // (an origin beyond about 2^53 object units, nonzero_normal): the kernel's normal.
+  if (g.isZero(0.0)) g = found.hit.normal;
   if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
     if (found.kind == PartKind::face) return Hit{t, at(ray, t), g, object_point};  // ±e_axis: unit
     if (found.kind == PartKind::sphere) {
@@ -381,7 +381,8 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
                                       {g, Eigen::Vector3d::Zero()});
   // Summed component by component (Eigen's n.hi + n.lo was materialised by an out-of-line call).
   const Eigen::Vector3d sum(n.hi.x() + n.lo.x(), n.hi.y() + n.lo.y(), n.hi.z() + n.lo.z());
-  return Hit{t, at(ray, t), unit_vector(sum), object_point};
+  // An overflowed sum (a huge g under a huge A⁻ᵀ) falls back to g's product, rescaled.
+  return Hit{t, at(ray, t), detail::unit_world_normal(m, sum, g), object_point};
 }
 
 /// The accurate mode for an object-space origin farther than k_recentring_distance (or NaN):

@@ -135,13 +135,6 @@ inline std::optional<ObjectHit<Ball>> ball_intersect(const Mesh& mesh, const Bas
 
 inline Eigen::Vector3d mids(const Vector3<Ball>& v) { return {v[0].m, v[1].m, v[2].m}; }
 
-/// An object normal n, or −v where n is exactly zero: a point that cancelled onto the sphere's
-/// centre or the cylinder's axis (an origin beyond about 2^53 object units), as
-/// unit_sphere_normal does for the fast kernel. Normals are not certified; this keeps them unit.
-inline Eigen::Vector3d nonzero_normal(const Eigen::Vector3d& n, const Eigen::Vector3d& v) {
-  return n.isZero(0.0) ? Eigen::Vector3d(-v) : n;
-}
-
 template <class Shape>
 Eigen::Vector3d shape_face_normal(const Shape&, std::size_t) {
   return Eigen::Vector3d::UnitZ();

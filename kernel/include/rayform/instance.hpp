@@ -1,7 +1,9 @@
 // A canonical primitive placed in the world by a Transform, and the transformed queries on it.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -91,6 +93,56 @@ RAYFORM_INLINE Eigen::Vector3d unit_vector(const Eigen::Vector3d& n) {
 }
 
 namespace detail {
+/// normal_to_world's rare path, out of line: the matrix A it applies (M's linear part, or the
+/// inverse's transposed) times the object normal n gave w with |w|² outside unit_vector's fast
+/// range. A finite w is normalised as unit_vector does there. An overflowed one (∞ or NaN) is formed
+/// again with every product A_ij·n_j scaled by the same power of two, 2^-E, E the largest
+/// exponent sum of the nonzero factor pairs (frexp): each scaled product, its mantissas'
+/// product times 2^(its exponents' sum − E), is below 1 and is lost only where it is below
+/// 2^-1074 of the largest, so the sums are A·n's up to that scale and its roundings. The fuzz
+/// target's case: a cone hit 10⁶⁸ object units out, where the computed point had cancelled to
+/// an object normal of 5·10³⁸, under an inverse with entries 10³⁰⁰.
+[[gnu::noinline, gnu::cold]] inline Eigen::Vector3d normal_to_world_rescaled(const Transform& transform,
+                                                                              const Eigen::Vector3d& w,
+                                                                              const Eigen::Vector3d& n) {
+  if (w.allFinite()) return unit_vector_rescaled(w);
+  Eigen::Matrix3d a;
+  if (transform.kind() == TransformKind::affine) {
+    a = transform.object_from_world().topLeftCorner<3, 3>().transpose();
+  } else {
+    a = transform.world_from_object().topLeftCorner<3, 3>();
+  }
+  double a_mantissa[3][3], n_mantissa[3];
+  int a_exponent[3][3], n_exponent[3];
+  int largest = std::numeric_limits<int>::min();
+  for (int j = 0; j < 3; ++j) n_mantissa[j] = std::frexp(n[j], &n_exponent[j]);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      a_mantissa[i][j] = std::frexp(a(i, j), &a_exponent[i][j]);
+      if (a(i, j) != 0 && n[j] != 0) largest = std::max(largest, a_exponent[i][j] + n_exponent[j]);
+    }
+  }
+  if (largest == std::numeric_limits<int>::min()) return unit_vector(w);  // no nonzero product: NaN
+  Eigen::Vector3d scaled = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      scaled[i] += std::ldexp(a_mantissa[i][j] * n_mantissa[j], a_exponent[i][j] + n_exponent[j] - largest);
+    }
+  }
+  return unit_vector(scaled);
+}
+
+/// unit_vector for normal_to_world: w = A·n, with n and the transform kept for the rare path.
+RAYFORM_INLINE Eigen::Vector3d unit_world_normal(const Transform& transform, const Eigen::Vector3d& w,
+                                                 const Eigen::Vector3d& n) {
+  const double squared = w.x() * w.x() + w.y() * w.y() + w.z() * w.z();
+  if (squared > 0x1p-1000 && squared < 0x1p1000) {
+    const double length = std::sqrt(squared);
+    return {w.x() / length, w.y() / length, w.z() / length};  // as unit_vector
+  }
+  return normal_to_world_rescaled(transform, w, n);
+}
+
 /// normal_to_world's computation, forced inline: the accurate mode's hit path uses it (out of
 /// line there it cost 29.0 → 30.9 ns per rigid sphere query in a scratch loop). The fast
 /// kernel keeps the call: forcing it inline there made the planes' and the textbook
@@ -102,11 +154,11 @@ RAYFORM_INLINE Eigen::Vector3d normal_to_world_inline(const Transform& transform
       return unit_vector(normal);
     case TransformKind::rigid:
     case TransformKind::similarity:
-      return unit_vector(apply_linear(transform.world_from_object(), normal));
+      return unit_world_normal(transform, apply_linear(transform.world_from_object(), normal), normal);
     case TransformKind::affine:
       break;
   }
-  return unit_vector(apply_linear_transposed(transform.object_from_world(), normal));
+  return unit_world_normal(transform, apply_linear_transposed(transform.object_from_world(), normal), normal);
 }
 
 /// normal_to_world's body, which GCC may keep out of line: the normal comes in three registers.
@@ -167,7 +219,7 @@ std::optional<Hit> intersect(const Instance<Shape>& instance, const Ray& ray) {
              found->point};
 }
 /// The sphere, the same computation written without the ObjectHit in between (whose normal is
-/// unit_sphere_normal of its point): the same answer bit for bit. Forced inline, with the object ray made inline
+/// nonzero_normal of its point): the same answer bit for bit. Forced inline, with the object ray made inline
 /// too: out of line, the call and the Ray and Hit passed through memory cost about 20% of
 /// the query (measured in `rayform bench`, 8.4 → 7.1 ns identity, 13.6 → 10.8 ns rigid).
 RAYFORM_INLINE std::optional<Hit> intersect(const Instance<Sphere>& instance, const Ray& ray) {
@@ -176,7 +228,7 @@ RAYFORM_INLINE std::optional<Hit> intersect(const Instance<Sphere>& instance, co
   const std::optional<double> t = unit_sphere_nearest_root(r.origin, r.direction, r.t_min, r.t_max);
   if (!t) return std::nullopt;
   const Eigen::Vector3d point = at(r, *t);
-  return Hit{*t, at(ray, *t), normal_to_world(instance.world_from_object, unit_sphere_normal(point, r.direction)),
+  return Hit{*t, at(ray, *t), normal_to_world(instance.world_from_object, nonzero_normal(point, r.direction)),
              point};
 }
 

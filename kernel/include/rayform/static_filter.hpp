@@ -159,7 +159,7 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
   out.t = t;
   out.error = e;
   out.point = at(r, t);
-  out.normal = unit_sphere_normal(out.point, v);  // the fast kernel's object normal
+  out.normal = nonzero_normal(out.point, v);  // the fast kernel's object normal
   return out;
 }
 
@@ -511,7 +511,9 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
     if (slab.outcome == SpanOutcome::empty) out.outcome = Outcome::miss;
     return out;
   }
-  const auto side_normal = [](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA { return Eigen::Vector3d(p.x(), p.y(), 0); };
+  const auto side_normal = [&r](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA {
+    return nonzero_normal(Eigen::Vector3d(p.x(), p.y(), 0), r.direction);  // as Cylinder::intersect
+  };
   return span_filter(r, side_in, side_out, slab, true, side_normal);
 }
 

@@ -9,8 +9,9 @@
 namespace rayform {
 
 /// The closed unit cylinder: the side x² + y² = 1 for |z| ≤ 1 and the two caps z = ±1,
-/// x² + y² ≤ 1. Outward normals: (x, y, 0) on the side, ±z on the caps. On a rim, where side
-/// and cap meet, the side's normal is reported when both give the same t.
+/// x² + y² ≤ 1. Outward normals: (x, y, 0) on the side (−v where a computed point cancelled
+/// onto the axis, nonzero_normal), ±z on the caps. On a rim, where side and cap meet, the
+/// side's normal is reported when both give the same t.
 struct Cylinder {
   static constexpr const char* name = "cylinder";
 
@@ -33,7 +34,7 @@ struct Cylinder {
         const Vector3<T> p = at(ray, t);
         using std::abs;
         if (abs(p.z()) <= T(1)) {
-          nearest.keep(t, p, Vector3<T>(p.x(), p.y(), T(0)));
+          nearest.keep(t, p, nonzero_normal(Vector3<T>(p.x(), p.y(), T(0)), v));
           break;  // the near root, if it counts, is nearer than the far one
         }
       }

@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <optional>
-#include <type_traits>
 
 #include "rayform/config.hpp"
 #include "rayform/object_hit.hpp"
@@ -62,34 +61,18 @@ RAYFORM_INLINE std::optional<T> unit_sphere_nearest_root(const Vector3<T>& o, co
   return std::nullopt;
 }
 
-/// The unit sphere's object normal at the computed hit point p of a ray with direction v: p
-/// itself, unnormalised; but −v where p is exactly zero, which no point of the sphere is. That
-/// happens only when o + t·v cancelled to nothing, an origin beyond about 2^53 radii (the fuzz
-/// target found one 10⁶⁸ radii away), where the point and t carry no digits about the sphere
-/// and p gave a NaN normal; −v faces the ray, as an entering hit's normal does. A select, not a
-/// branch. For doubles only: the ball and interval types keep p.
-template <class T>
-RAYFORM_INLINE Vector3<T> unit_sphere_normal(const Vector3<T>& p, const Vector3<T>& v) {
-  if constexpr (std::is_same_v<T, double>) {
-    const bool zero = p.x() == 0 && p.y() == 0 && p.z() == 0;
-    return zero ? Vector3<T>(-v.x(), -v.y(), -v.z()) : p;
-  } else {
-    return p;
-  }
-}
-
 /// The canonical unit sphere |p| = 1, centred at the origin of object space.
 struct Sphere {
   static constexpr const char* name = "sphere";
 
   /// Object space: the nearest hit in (t_min, t_max); the normal is the point itself (outward,
-  /// unnormalised; see unit_sphere_normal).
+  /// unnormalised; −v where it cancelled to zero, nonzero_normal).
   template <class T>
   std::optional<ObjectHit<T>> intersect(const BasicRay<T>& ray) const {
     const auto t = unit_sphere_nearest_root(ray.origin, ray.direction, ray.t_min, ray.t_max);
     if (!t) return std::nullopt;
     const Vector3<T> point = at(ray, *t);
-    return ObjectHit<T>{*t, point, unit_sphere_normal(point, ray.direction)};
+    return ObjectHit<T>{*t, point, nonzero_normal(point, ray.direction)};
   }
 
   /// Object space: whether any hit lies in (t_min, t_max). Computes no point and no normal.
