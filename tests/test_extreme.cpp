@@ -259,3 +259,38 @@ TEST_CASE("Extreme, normal_to_world under a scale whose product with the normal 
   const Eigen::Vector3d skewed = normal_to_world(affine, {1e10, 0, 1});
   CHECK((skewed - Eigen::Vector3d(1, 0, 5e-11).normalized()).norm() <= 8 * unit_roundoff<double>);
 }
+
+TEST_CASE("Extreme, a normal whose transform underflows to zero is formed rescaled", "[extreme]") {
+  // Found by the fuzz target (fuzz/corpus/kernel/underflowed-normal): a cone under scales of
+  // −4.4e14 with subnormal shears (affine), hit at its apex. The computed point is off the apex
+  // by one subnormal, so the object normal (2x, 2y, (1 − z)/2) is (0, −1e-323, 0), not the
+  // apex's +z; A = (M⁻¹)ᵀ has entries about 2e-15, so A·n underflowed to zero and the normal
+  // was NaN in the fast and certified modes.
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix.row(0) << -422487342972725.56, 1.36455235e-316, 0, 0;
+  matrix.row(1) << 0, -438935188668416.0, 1.3928e-319, 0;
+  matrix.row(2) << 0, 0, -438935188668416.0, 1.36455235e-316;
+  const Transform m = Transform::from_matrix(matrix);
+  REQUIRE(m.kind() == TransformKind::affine);
+  const Ray ray{{0, 1.390671161567e-309, -1.4430062967224573e-59}, {1.48551266e-316, 0, -438935188668416.0}};
+  REQUIRE_FALSE(range_error(m, ray).has_value());
+  const Instance<Cone> instance{Cone{}, m};
+  const std::optional<ObjectHit<double>> object_hit = Cone{}.intersect(to_object_space(m, ray));
+  REQUIRE(object_hit.has_value());
+  const Eigen::Vector3d n = object_hit->normal;
+  const Eigen::Matrix3d a = m.object_from_world().topLeftCorner<3, 3>().transpose();
+  REQUIRE(n != Eigen::Vector3d::Zero());
+  REQUIRE((a * n).isZero(0.0));  // the case itself: the plain product underflows to zero
+  // The expected direction: the same product on n scaled exactly by 2^1000, normalised.
+  const Eigen::Vector3d expected = (a * (n * 0x1p1000)).normalized();
+  for (const std::optional<Hit>& hit : {intersect(instance, ray), intersect_certified(certify(instance), ray).hit}) {
+    REQUIRE(hit.has_value());
+    CHECK(std::abs(hit->normal.norm() - 1) <= 8 * unit_roundoff<double>);  // the sphere case's 8u
+    CHECK(hit->normal.cross(expected).norm() <= 16 * unit_roundoff<double>);  // as for the overflow
+  }
+  // The accurate mode refines the point first, so its normal is another point's gradient
+  // (along the axis here); it must be unit too.
+  const std::optional<Hit> accurate = intersect_accurate(instance, ray);
+  REQUIRE(accurate.has_value());
+  CHECK(std::abs(accurate->normal.norm() - 1) <= 8 * unit_roundoff<double>);
+}

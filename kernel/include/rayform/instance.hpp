@@ -95,17 +95,17 @@ RAYFORM_INLINE Eigen::Vector3d unit_vector(const Eigen::Vector3d& n) {
 namespace detail {
 /// normal_to_world's rare path, out of line: the matrix A it applies (M's linear part, or the
 /// inverse's transposed) times the object normal n gave w with |w|² outside unit_vector's fast
-/// range. A finite w is normalised as unit_vector does there. An overflowed one (∞ or NaN) is formed
-/// again with every product A_ij·n_j scaled by the same power of two, 2^-E, E the largest
-/// exponent sum of the nonzero factor pairs (frexp): each scaled product, its mantissas'
-/// product times 2^(its exponents' sum − E), is below 1 and is lost only where it is below
-/// 2^-1074 of the largest, so the sums are A·n's up to that scale and its roundings. The fuzz
-/// target's case: a cone hit 10⁶⁸ object units out, where the computed point had cancelled to
-/// an object normal of 5·10³⁸, under an inverse with entries 10³⁰⁰.
+/// range: w overflowed (∞ or NaN), underflowed (to subnormals or to zero) or is merely huge or
+/// tiny. A·n is formed again with every product A_ij·n_j scaled by the same power of two,
+/// 2^-E, E the largest exponent sum of the nonzero factor pairs (frexp): each scaled product,
+/// its mantissas' product times 2^(its exponents' sum − E), is at most 1 and is lost only where
+/// it is below 2^-1074 of the largest, so the sums are A·n's up to that scale and its
+/// roundings, and unit_vector normalises them. The fuzz target's cases: a cone hit 10⁶⁸ object
+/// units out, where the computed point had cancelled to an object normal of 5·10³⁸, under an
+/// inverse with entries 10³⁰⁰ (overflow to NaN); and a hit on the cone's apex, its computed
+/// point off it by a subnormal, an object normal of 10⁻³²³ under entries 10⁻¹⁵ (zero).
 [[gnu::noinline, gnu::cold]] inline Eigen::Vector3d normal_to_world_rescaled(const Transform& transform,
-                                                                              const Eigen::Vector3d& w,
                                                                               const Eigen::Vector3d& n) {
-  if (w.allFinite()) return unit_vector_rescaled(w);
   Eigen::Matrix3d a;
   if (transform.kind() == TransformKind::affine) {
     a = transform.object_from_world().topLeftCorner<3, 3>().transpose();
@@ -122,7 +122,9 @@ namespace detail {
       if (a(i, j) != 0 && n[j] != 0) largest = std::max(largest, a_exponent[i][j] + n_exponent[j]);
     }
   }
-  if (largest == std::numeric_limits<int>::min()) return unit_vector(w);  // no nonzero product: NaN
+  if (largest == std::numeric_limits<int>::min()) {  // n = 0 (no nonzero product): no direction
+    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
   Eigen::Vector3d scaled = Eigen::Vector3d::Zero();
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
@@ -140,7 +142,7 @@ RAYFORM_INLINE Eigen::Vector3d unit_world_normal(const Transform& transform, con
     const double length = std::sqrt(squared);
     return {w.x() / length, w.y() / length, w.z() / length};  // as unit_vector
   }
-  return normal_to_world_rescaled(transform, w, n);
+  return normal_to_world_rescaled(transform, n);
 }
 
 /// normal_to_world's computation, forced inline: the accurate mode's hit path uses it (out of
