@@ -1,8 +1,9 @@
 # libFuzzer targets (Clang only). CTest runs each for RAYFORM_FUZZ_SECONDS on a scratch corpus
 # seeded from fuzz/corpus/<target>; label `fuzz`. A longer run by hand:
 #   build-asan/bin/fuzz_kernel -max_total_time=600 fuzz/corpus/kernel
-# 60: fuzz_kernel's slowest seed alone takes 27.5 s under the sanitizers on the project's Intel
-# machine (run_fuzzer.cmake), which left 30 s little time to fuzz.
+# 60: chosen when fuzz_kernel's slowest seed alone took 27.5–51 s under the sanitizers (Boost's
+# cpp_rational in the exact fallback); on GMP's rationals it takes 0.14 s (run_fuzzer.cmake), so
+# the 60 s now go to fuzzing, some thousands of inputs per target.
 set(RAYFORM_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz target runs under CTest")
 
 function(rayform_add_fuzzer name corpus)

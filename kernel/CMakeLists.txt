@@ -26,10 +26,14 @@ function(rayform_kernel_with name dependency)
   target_link_libraries(rayform_${name} INTERFACE rayform_kernel ${dependency})
 endfunction()
 
-# The certified mode's exact fallback needs Boost.Multiprecision (header-only).
+# The certified mode's exact fallback needs Boost.Multiprecision (header-only) and GMP, whose
+# rationals it uses (linked by name, as the reference links it: libgmp-dev puts it on the
+# default paths).
 find_package(Boost 1.74 QUIET)
-if(Boost_FOUND)
-  rayform_kernel_with(certified Boost::headers)
+find_path(RAYFORM_GMP_INCLUDE_DIR gmp.h)
+find_library(RAYFORM_GMP_LIBRARY gmp)
+if(Boost_FOUND AND RAYFORM_GMP_INCLUDE_DIR AND RAYFORM_GMP_LIBRARY)
+  rayform_kernel_with(certified "Boost::headers;gmp")
 endif()
 
 # Parallel batches need oneTBB.

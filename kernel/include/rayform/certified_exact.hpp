@@ -1,8 +1,8 @@
 // The certified mode's exact fallback: hit/miss, part and t bracketed exactly, in rationals
-// (Boost.Multiprecision, header-only). Only the certified mode includes it.
+// (Boost.Multiprecision's front end on GMP's mpq_t). Only the certified mode includes it.
 #pragma once
 
-#include <boost/multiprecision/cpp_int.hpp>
+#include <boost/multiprecision/gmp.hpp>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -22,7 +22,12 @@
 
 namespace rayform::exact {
 
-using Rational = boost::multiprecision::cpp_rational;
+/// GMP's rationals behind Boost.Multiprecision's operators. Boost's own cpp_rational (header-only)
+/// was the first choice; on the fuzz target's slowest inputs (magnitudes near 10^231, whose
+/// squares and cross products have thousands of bits) it took 30–40× as long as GMP for the
+/// same answers (docs/input.md): its normalisation by binary gcd at every operation is
+/// quadratic in the operands' bits, where GMP's gcd is subquadratic and in assembly.
+using Rational = boost::multiprecision::mpq_rational;
 
 /// p + s·√D for rationals p, s and the one discriminant D ≥ 0 a primitive's quadric has (s = 0
 /// for rational values). Sums and products stay in the same form.
