@@ -294,3 +294,37 @@ TEST_CASE("Extreme, a normal whose transform underflows to zero is formed rescal
   REQUIRE(accurate.has_value());
   CHECK(std::abs(accurate->normal.norm() - 1) <= 8 * unit_roundoff<double>);
 }
+
+TEST_CASE("Extreme, an inverse whose norm overflows leaves every certified query to the rationals", "[extreme][reference]") {
+  // Found by the fuzz target (fuzz/corpus/kernel/overflowed-inverse-norm): entries near 2e-307,
+  // so the kernel's inverse has entries up to 1.1e308 and a row sum ‖X‖∞ beyond the largest
+  // double. object_ray_bound's η = ‖E‖∞·‖X‖∞/(1 − ‖E‖∞) multiplied [0, e] by ∞ and its interval
+  // threw Undecided out of certify(). The bound is now marked invalid instead.
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix.row(0) << 1.7765824089018436e-307, 0.0, 2.049981332229192e-307, 2.037968744207943e-307;
+  matrix.row(1) << 3.2910955008592435e-306, 1.7765824089018436e-307, 1.7731057309979261e-307, 0.0;
+  matrix.row(2) << 0.0, 0.0, 1.7765824089018436e-307, 1.7696290530940086e-307;
+  const Transform m = Transform::from_matrix(matrix);
+  REQUIRE(m.object_from_world().topLeftCorner<3, 3>().cwiseAbs().rowwise().sum().maxCoeff() == INFINITY);
+  ObjectRayBound bound;
+  REQUIRE_NOTHROW(bound = object_ray_bound(m));
+  CHECK_FALSE(bound.valid);
+  // A ray through the object, down its z axis from 5 units out (object space), and the
+  // fuzz target's ray, which misses: the rationals decide both as the reference does.
+  const Eigen::Matrix3d a = matrix.topLeftCorner<3, 3>();
+  const Eigen::Vector3d c = matrix.topRightCorner<3, 1>();
+  const Ray through{a * Eigen::Vector3d(0.25, 0.2, 5) + c, a * Eigen::Vector3d(0, 0, -1)};
+  const Ray fuzzed{{-1.8827498946116282e-183, 1.764761704028524e-307, 0}, {1.7765824089018436e-307, 0, 2.049981332229192e-307}};
+  for (const Ray& ray : {through, fuzzed}) {
+    for (const cases::AnyShape& shape : shapes()) {
+      CAPTURE(cases::shape_name(shape), ray.origin.x());
+      const Answers answers = answer(shape, m, ray);
+      if (ray.origin == through.origin) REQUIRE(answers.exact.hit.has_value());  // it crosses every shape
+      CHECK(answers.certified.exact_fallback);
+      REQUIRE(answers.certified.hit.has_value() == answers.exact.hit.has_value());
+      if (!answers.exact.hit) continue;
+      CHECK(answers.certified.t_lo <= answers.exact.hit->t_floor);
+      CHECK(answers.certified.t_hi >= answers.exact.hit->t_ceil);
+    }
+  }
+}

@@ -40,8 +40,14 @@ struct ObjectRayBound {
 ///   a-posteriori residual bound: the error of the kernel's own M⁻¹), and
 ///   |x_c + A⁻¹c| ≤ |x_c + X·c| + η·‖c‖∞.
 /// Every quantity is evaluated in outward-rounded intervals; gamma(n) is replaced by the
-/// larger (n + 1)·u. Identity is exact; a translation rounds one addition.
-inline ObjectRayBound object_ray_bound(const Transform& m) {
+/// larger (n + 1)·u. Identity is exact; a translation rounds one addition. Where the intervals
+/// cannot carry a step out (‖X‖∞ overflows for an inverse with entries near 10³⁰⁸, and its
+/// product with ‖E‖∞'s interval [0, e] is NaN: found by the fuzz target) or a bound comes out
+/// infinite, the bound is invalid and every query goes exact.
+inline ObjectRayBound object_ray_bound(const Transform& m);
+
+namespace detail {
+inline ObjectRayBound object_ray_bound_in_intervals(const Transform& m) {
   ObjectRayBound bound;
   const Eigen::Matrix4d& f = m.world_from_object();
   const Eigen::Matrix4d& g = m.object_from_world();
@@ -78,6 +84,20 @@ inline ObjectRayBound object_ray_bound(const Transform& m) {
   bound.origin_scale = (Interval(5) * u * x_norm + eta).hi;
   bound.origin_offset = (Interval(5) * u * x_c + offset + eta * inf_norm(f.topRightCorner<3, 1>())).hi;
   bound.direction_scale = (Interval(4) * u * x_norm + eta).hi;
+  return bound;
+}
+}  // namespace detail
+
+inline ObjectRayBound object_ray_bound(const Transform& m) {
+  ObjectRayBound bound;
+  try {
+    bound = detail::object_ray_bound_in_intervals(m);
+  } catch (const Undecided&) {
+    bound.valid = false;
+  }
+  if (!(std::isfinite(bound.origin_scale) && std::isfinite(bound.origin_offset) && std::isfinite(bound.direction_scale))) {
+    bound.valid = false;
+  }
   return bound;
 }
 
