@@ -328,3 +328,73 @@ TEST_CASE("Extreme, an inverse whose norm overflows leaves every certified query
     }
   }
 }
+
+TEST_CASE("Extreme, an exact t beyond the largest double, bracketed by a walk that steps onto infinity", "[extreme][reference]") {
+  // Found by the fuzz target (fuzz/corpus/kernel/walk-past-largest-double): a subnormal
+  // direction from next to the object's centre, so the exact t is beyond every double and the
+  // exact fallback's walk from its guess steps from the largest double onto +∞. It asked for
+  // that double's rational, which GMP answers with SIGFPE (Boost's cpp_rational threw).
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix(0, 0) = 1.0000000000027853;
+  const Transform m = Transform::from_matrix(matrix);
+  const Ray ray{{2.0522684006719364e-289, 6.7e-322, 6.1568052019475855e-288}, {0, 5.562684646268003e-309, 6.8967454e-317}};
+  for (const cases::AnyShape& shape : shapes()) {
+    CAPTURE(cases::shape_name(shape));
+    const Answers answers = answer(shape, m, ray);
+    REQUIRE(answers.certified.hit.has_value() == answers.exact.hit.has_value());
+    if (!answers.exact.hit) continue;
+    CHECK(answers.certified.t_lo <= answers.exact.hit->t_floor);
+    CHECK(answers.certified.t_hi >= answers.exact.hit->t_ceil);
+    CHECK(answers.certified.hit->t < INFINITY);
+  }
+  // The sphere's exact t is beyond the largest double: t is that double, t_hi = ∞.
+  const Answers sphere = answer(Sphere{}, m, ray);
+  REQUIRE(sphere.certified.hit.has_value());
+  CHECK(sphere.certified.hit->t == std::numeric_limits<double>::max());
+  CHECK(sphere.certified.t_hi == INFINITY);
+}
+
+TEST_CASE("Extreme, the exact fallback with t_min = −∞ answers as with a finite t_min below every crossing", "[extreme]") {
+  // t_min = −∞ is a valid ray (ray_error accepts it); the exact fallback took its rational,
+  // which GMP answers with SIGFPE. With every crossing within a few units of the origin,
+  // t_min = −1e300 bounds nothing more, so both answers must be the same. The transform of the
+  // overflowed-inverse case above sends every certified query to the rationals.
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix.row(0) << 1.7765824089018436e-307, 0.0, 2.049981332229192e-307, 2.037968744207943e-307;
+  matrix.row(1) << 3.2910955008592435e-306, 1.7765824089018436e-307, 1.7731057309979261e-307, 0.0;
+  matrix.row(2) << 0.0, 0.0, 1.7765824089018436e-307, 1.7696290530940086e-307;
+  const Transform m = Transform::from_matrix(matrix);
+  REQUIRE_FALSE(object_ray_bound(m).valid);
+  const Eigen::Matrix3d a = matrix.topLeftCorner<3, 3>();
+  const Eigen::Vector3d c = matrix.topRightCorner<3, 1>();
+  Ray unbounded{a * Eigen::Vector3d(0.25, 0.2, 0.5) + c, a * Eigen::Vector3d(0, 0, -1)};  // inside most shapes
+  unbounded.t_min = -INFINITY;
+  REQUIRE_FALSE(ray_error(unbounded).has_value());
+  Ray finite = unbounded;
+  finite.t_min = -1e300;
+  for (const cases::AnyShape& shape : shapes()) {
+    CAPTURE(cases::shape_name(shape));
+    // The reference on the finite ray: the nearest crossing after t_min, behind the origin
+    // for the shapes the point is inside of.
+    const Answers reference = answer(shape, m, finite);
+    REQUIRE(reference.exact.hit.has_value());  // the line crosses every shape
+    std::visit(
+        [&](const auto& s) {
+          const CertifiedInstance prepared = certify(Instance{s, m});
+          const CertifiedAnswer left = intersect_certified(prepared, unbounded), right = intersect_certified(prepared, finite);
+          CHECK(left.exact_fallback);
+          REQUIRE(left.hit.has_value());
+          REQUIRE(right.hit.has_value());
+          CHECK(left.hit->t == right.hit->t);
+          CHECK(left.t_lo == right.t_lo);
+          CHECK(left.t_hi == right.t_hi);
+          CHECK(left.t_lo <= reference.exact.hit->t_floor);
+          CHECK(left.t_hi >= reference.exact.hit->t_ceil);
+        },
+        shape);
+  }
+  // The point is inside the sphere: its nearest crossing in (−∞, ∞) is the one behind.
+  const CertifiedAnswer sphere = intersect_certified(certify(Instance{Sphere{}, m}), unbounded);
+  REQUIRE(sphere.hit.has_value());
+  CHECK(sphere.hit->t < 0);
+}

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <tuple>
 #include <vector>
 
@@ -53,7 +54,13 @@ struct Field {
   int compare(const Surd& x, const Surd& y) const { return sign(sub(x, y)); }
 };
 
-inline Rational rational(double x) { return Rational(x); }
+/// A finite double exactly. GMP (mpq_set_d) raises SIGFPE on ±∞ and NaN, so they are refused
+/// here with an exception; the callers keep infinite bounds out (t_min = −∞, t_max = ∞ and
+/// the walk past the largest double are handled without a rational).
+inline Rational rational(double x) {
+  if (!std::isfinite(x)) throw std::domain_error("rayform::exact::rational: not a finite double");
+  return Rational(x);
+}
 
 /// The exact object-space ray: A⁻¹(o − c) and A⁻¹v with A⁻¹ the exact rational inverse
 /// (adjugate over determinant) of the double M's linear part.
@@ -108,7 +115,8 @@ struct ExactAnswer {
 /// double; ±∞ on the side where x is beyond every finite double), proved by exact comparisons: a double guess walked a few ulps, else a bisection
 /// over all doubles (ordered_bits), which cancellation in the guess cannot mislead.
 inline std::pair<double, double> bracket(const Field& field, const Surd& x) {
-  const auto side = [&](double y) { return field.compare(x, {rational(y), 0}); };  // sign(x − y)
+  // sign(x − y); x is finite, so below +∞ and above −∞ (the walk can step onto either).
+  const auto side = [&](double y) { return std::isinf(y) ? (y > 0 ? -1 : 1) : field.compare(x, {rational(y), 0}); };
   // The guess in long double, whose range holds the squares of doubles: with double, p, s or
   // D beyond 10^308 overflow and leave only the bisection (seconds on such inputs).
   long double estimate = x.p.convert_to<long double>();
@@ -149,12 +157,13 @@ inline std::pair<double, double> bracket(const Field& field, const Surd& x) {
 
 /// The nearest crossing in the open interval, compared exactly.
 inline ExactAnswer nearest(const Field& field, const std::vector<Crossing>& crossings, const Ray& ray) {
-  const Surd t_min{rational(ray.t_min), 0};
-  const bool bounded = std::isfinite(ray.t_max);
+  // An infinite end bounds nothing (t_min may be −∞, t_max +∞; ray_error refuses the others).
+  const bool bounded_below = std::isfinite(ray.t_min), bounded = std::isfinite(ray.t_max);
+  const Surd t_min{bounded_below ? rational(ray.t_min) : Rational(0), 0};
   const Surd t_max{bounded ? rational(ray.t_max) : Rational(0), 0};
   const Crossing* best = nullptr;
   for (const Crossing& c : crossings) {
-    if (field.compare(c.t, t_min) <= 0 || (bounded && field.compare(c.t, t_max) >= 0)) continue;
+    if ((bounded_below && field.compare(c.t, t_min) <= 0) || (bounded && field.compare(c.t, t_max) >= 0)) continue;
     if (!best || field.compare(c.t, best->t) < 0) best = &c;
   }
   ExactAnswer answer;
