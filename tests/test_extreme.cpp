@@ -77,6 +77,17 @@ void require_every_mode_right(const Answers& a, const cases::Case& c) {
   require_right(a.certified.hit, c, a.exact, fast_allowed(c, a.exact));
 }
 
+/// The fuzz target's matrix with entries near 2e-307 (fuzz/corpus/kernel/overflowed-inverse-norm):
+/// its kernel inverse has entries up to 1.1e308 and a row sum ‖X‖∞ beyond the largest double,
+/// so no object-ray bound can be formed and every certified query goes to the rationals.
+Eigen::Matrix4d overflowed_inverse_norm_matrix() {
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix.row(0) << 1.7765824089018436e-307, 0.0, 2.049981332229192e-307, 2.037968744207943e-307;
+  matrix.row(1) << 3.2910955008592435e-306, 1.7765824089018436e-307, 1.7731057309979261e-307, 0.0;
+  matrix.row(2) << 0.0, 0.0, 1.7765824089018436e-307, 1.7696290530940086e-307;
+  return matrix;
+}
+
 }  // namespace
 
 TEST_CASE("Extreme, objects of size 1e±300 seen from as far: every mode answers right", "[extreme][reference]") {
@@ -225,10 +236,14 @@ TEST_CASE("Extreme, a normal whose transform overflows is formed rescaled", "[ex
   // The expected direction: A·(n·2^-200), the same product on n scaled exactly by a power of
   // two, which stays in range here, normalised.
   const Eigen::Vector3d expected = (a * (n * 0x1p-200)).normalized();
+  // The angle bound: each component of A·n has at most two nonzero terms, of one sign or apart
+  // by 10²⁵ (no cancellation), so both products are within gamma(2) ≈ 2u of A·n per component,
+  // an angle of at most 2u; normalising adds u (the division; a common scale factor turns
+  // nothing). So each is within 3u of A·n's direction, 6u of each other; |a × b| for unit-ish
+  // vectors is sin θ·(1 + 16u) plus its own roundings, under 2u per component (two products,
+  // a subtraction), 4u in norm: 6u + 4u + u (norm()) ≤ 16u.
   const auto check_normal = [&](const Hit& hit) {
     CHECK(std::abs(hit.normal.norm() - 1) <= 8 * unit_roundoff<double>);  // the sphere case's 8u
-    // Both are A·n rounded in its few operations (A's entries 1e300 and 2e286, so about
-    // 4u per component); the angle between them within 16u covers both.
     CHECK(hit.normal.cross(expected).norm() <= 16 * unit_roundoff<double>);
   };
   const std::optional<Hit> fast = intersect(instance, ray);
@@ -251,7 +266,10 @@ TEST_CASE("Extreme, normal_to_world under a scale whose product with the normal 
   const Eigen::Vector3d normal = normal_to_world(m, {1e10, 0, 1});
   const Eigen::Vector3d expected = Eigen::Vector3d(1, 0, 1e-10).normalized();
   CHECK(std::abs(normal.norm() - 1) <= 8 * unit_roundoff<double>);
-  CHECK((normal - expected).norm() <= 8 * unit_roundoff<double>);  // the same few roundings
+  // x: the product 1e310 (one rounding, u) over a length that rounds to it (u): within 2u of
+  // 1, as is expected's x; z, about 1e-10, carries relative errors of a few u, 1e-10 of that.
+  // |difference| ≤ 4u + 1e-9·u, under 8u.
+  CHECK((normal - expected).norm() <= 8 * unit_roundoff<double>);
   // Affine, the inverse transposed: scale (1e-300, 1e-300, 2e-300) has inverse entries 1e300
   // and 5e299, so (1e10, 0, 1) goes to (1e310, 0, 5e299) ∝ (1, 0, 5e-11).
   const Transform affine = Transform::scale({1e-300, 1e-300, 2e-300});
@@ -286,7 +304,8 @@ TEST_CASE("Extreme, a normal whose transform underflows to zero is formed rescal
   for (const std::optional<Hit>& hit : {intersect(instance, ray), intersect_certified(certify(instance), ray).hit}) {
     REQUIRE(hit.has_value());
     CHECK(std::abs(hit->normal.norm() - 1) <= 8 * unit_roundoff<double>);  // the sphere case's 8u
-    CHECK(hit->normal.cross(expected).norm() <= 16 * unit_roundoff<double>);  // as for the overflow
+    // One nonzero term per component, exact scaling by 2^1000: the overflow case's 16u holds.
+    CHECK(hit->normal.cross(expected).norm() <= 16 * unit_roundoff<double>);
   }
   // The accurate mode refines the point first, so its normal is another point's gradient
   // (along the axis here); it must be unit too.
@@ -300,10 +319,7 @@ TEST_CASE("Extreme, an inverse whose norm overflows leaves every certified query
   // so the kernel's inverse has entries up to 1.1e308 and a row sum ‖X‖∞ beyond the largest
   // double. object_ray_bound's η = ‖E‖∞·‖X‖∞/(1 − ‖E‖∞) multiplied [0, e] by ∞ and its interval
   // threw Undecided out of certify(). The bound is now marked invalid instead.
-  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
-  matrix.row(0) << 1.7765824089018436e-307, 0.0, 2.049981332229192e-307, 2.037968744207943e-307;
-  matrix.row(1) << 3.2910955008592435e-306, 1.7765824089018436e-307, 1.7731057309979261e-307, 0.0;
-  matrix.row(2) << 0.0, 0.0, 1.7765824089018436e-307, 1.7696290530940086e-307;
+  const Eigen::Matrix4d matrix = overflowed_inverse_norm_matrix();
   const Transform m = Transform::from_matrix(matrix);
   REQUIRE(m.object_from_world().topLeftCorner<3, 3>().cwiseAbs().rowwise().sum().maxCoeff() == INFINITY);
   ObjectRayBound bound;
@@ -359,10 +375,7 @@ TEST_CASE("Extreme, the exact fallback with t_min = −∞ answers as with a fin
   // which GMP answers with SIGFPE. With every crossing within a few units of the origin,
   // t_min = −1e300 bounds nothing more, so both answers must be the same. The transform of the
   // overflowed-inverse case above sends every certified query to the rationals.
-  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
-  matrix.row(0) << 1.7765824089018436e-307, 0.0, 2.049981332229192e-307, 2.037968744207943e-307;
-  matrix.row(1) << 3.2910955008592435e-306, 1.7765824089018436e-307, 1.7731057309979261e-307, 0.0;
-  matrix.row(2) << 0.0, 0.0, 1.7765824089018436e-307, 1.7696290530940086e-307;
+  const Eigen::Matrix4d matrix = overflowed_inverse_norm_matrix();
   const Transform m = Transform::from_matrix(matrix);
   REQUIRE_FALSE(object_ray_bound(m).valid);
   const Eigen::Matrix3d a = matrix.topLeftCorner<3, 3>();

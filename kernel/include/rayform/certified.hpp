@@ -28,7 +28,7 @@ struct CertifiedAnswer {
 /// Computed once per transform (`certify`), so a query pays two norms and two multiply-adds.
 struct ObjectRayBound {
   double origin_scale = 0, origin_offset = 0, direction_scale = 0;
-  bool valid = true;  ///< false when ‖I − A·X‖∞ < 1 cannot be shown: every query goes exact
+  bool valid = true;  ///< false when ‖I − A·X‖∞ < 1 cannot be shown or a bound overflows: every query goes exact
 };
 
 /// The bound for a transform with linear part A, translation c and the kernel's inverse
@@ -43,9 +43,7 @@ struct ObjectRayBound {
 /// larger (n + 1)·u. Identity is exact; a translation rounds one addition. Where the intervals
 /// cannot carry a step out (‖X‖∞ overflows for an inverse with entries near 10³⁰⁸, and its
 /// product with ‖E‖∞'s interval [0, e] is NaN: found by the fuzz target) or a bound comes out
-/// infinite, the bound is invalid and every query goes exact.
-inline ObjectRayBound object_ray_bound(const Transform& m);
-
+/// infinite, the bound is invalid and every query goes exact (object_ray_bound, below).
 namespace detail {
 inline ObjectRayBound object_ray_bound_in_intervals(const Transform& m) {
   ObjectRayBound bound;
@@ -88,6 +86,7 @@ inline ObjectRayBound object_ray_bound_in_intervals(const Transform& m) {
 }
 }  // namespace detail
 
+/// The bound above for `m`, or an invalid one where it cannot be formed.
 inline ObjectRayBound object_ray_bound(const Transform& m) {
   ObjectRayBound bound;
   try {
