@@ -3,7 +3,8 @@
 // accepts: no crash; for the fast and accurate modes inside their range (range_error), a hit's
 // t is finite and inside (t_min, t_max), its normal unit, and occluded agrees with intersect;
 // the certified mode, on every such input, returns t with t_lo ≤ t ≤ t_hi inside (t_min, t_max),
-// and when its filter decided, exactly the fast kernel's hit.
+// and when its filter decided, exactly the fast kernel's hit, or a miss the rationals confirm
+// where the fast kernel hits.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cmath>
@@ -56,8 +57,15 @@ void check(const Shape& shape, const Transform& m, const Ray& ray) {
     }
   }
   if (!certified.exact_fallback) {
-    if (certified.hit.has_value() != fast.has_value()) fail("certified decided otherwise than fast", ray);
-    if (fast && !(certified.hit->t == fast->t)) fail("certified's decided t is not fast's", ray);
+    // A decided hit is the fast kernel's hit (docs/accuracy.md). A decided miss where the fast
+    // kernel hits is the fast kernel's rounding (fuzz/corpus/kernel/cone-apex-decided-miss: a
+    // point 2e-72 above the apex plane rounds onto it), so the rationals must call it a miss.
+    if (certified.hit) {
+      if (!fast) fail("certified decided a hit the fast kernel misses", ray);
+      if (!(certified.hit->t == fast->t)) fail("certified's decided t is not fast's", ray);
+    } else if (fast && detail::certified_by_exact(instance, ray).hit) {
+      fail("certified decided a miss the rationals call a hit", ray);
+    }
   }
 }
 

@@ -411,3 +411,17 @@ TEST_CASE("Extreme, the exact fallback with t_min = −∞ answers as with a fin
   REQUIRE(sphere.hit.has_value());
   CHECK(sphere.hit->t < 0);
 }
+
+TEST_CASE("Extreme, a ray leaving the cone's apex upward: certified decides the miss", "[extreme][reference]") {
+  // Found by the fuzz target (fuzz/corpus/kernel/cone-apex-decided-miss): the untransformed
+  // cone, a ray from 1.1e-72 off the apex in the apex plane z = 1, going up. For every t > 0
+  // the exact ray is above the plane, so it misses; the side's second root, t ≈ 2, is on the
+  // upper nappe. The fast kernel's point there, z = 1 + 2.3e-72, rounds onto the plane and
+  // passes its height test, so it reports that root: its rounding, inside its bound. The
+  // certified filter's spans (docs/accuracy.md) put the slab before t = 0 and decide the miss.
+  const Ray ray{{0, 1.131959884853339e-72, 1}, {0, 5.0927898983166536e-312, 1.131959884853339e-72}};
+  const Answers answers = answer(Cone{}, Transform(), ray);
+  CHECK_FALSE(answers.exact.hit.has_value());
+  CHECK_FALSE(answers.certified.hit.has_value());
+  CHECK_FALSE(answers.certified.exact_fallback);
+}
