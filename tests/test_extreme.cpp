@@ -425,3 +425,76 @@ TEST_CASE("Extreme, a ray leaving the cone's apex upward: certified decides the 
   CHECK_FALSE(answers.certified.hit.has_value());
   CHECK_FALSE(answers.certified.exact_fallback);
 }
+
+TEST_CASE("Extreme, origins beyond 2^10/u object units: the accurate mode recentres until near", "[extreme][reference]") {
+  // One recentring step s = −o·v/(v·v), rounded, leaves about u of the origin's offset along
+  // the ray: from 2^n object units, 2^(n−53). The steps now repeat while the last moved the
+  // origin by more than k_recentring_distance. (These rays are answered right with one step
+  // too: the fast kernels' cross-product discriminants do not lose the offset along the ray.
+  // What one step broke is the next test's.) Exact rays through the object point
+  // (0, 0.25, 0.2), nearly along −x: origin (2^n, 0.25 − 2^40, 0.2), direction
+  // (−1, 2^(40−n), 0), which is at (0, 0.25, 0.2) at t = 2^n, every component exact; under the
+  // identity, so the object ray is the world ray exactly.
+  for (const int n : {66, 100, 128}) {
+    const Ray ray{{std::ldexp(1.0, n), 0.25 - 0x1p40, 0.2}, {-1, std::ldexp(1.0, 40 - n), 0}};
+    for (const cases::AnyShape& shape : {cases::AnyShape{Sphere{}}, cases::AnyShape{Cylinder{}}, cases::AnyShape{Cone{}}}) {
+      CAPTURE(n, cases::shape_name(shape));
+      const Answers answers = answer(shape, Transform(), ray);
+      REQUIRE(answers.exact.hit.has_value());
+      REQUIRE(answers.accurate.has_value());
+      CHECK(std::abs(answers.accurate->t - answers.exact.hit->rounded.t) <= one_ulp(answers.exact));
+      CHECK(std::abs(answers.accurate->normal.norm() - 1) <= 4 * unit_roundoff<double>);
+    }
+  }
+}
+
+TEST_CASE("Extreme, a far hit point whose pair cancels to the cone's axis takes no wild Newton step", "[extreme]") {
+  // Found by the fuzz target (fuzz/corpus/kernel/far-origin-recentred-twice): an affine cone
+  // 10³⁹ along x and a ray from near the world origin, so the object-space origin is 4·10³⁸ out.
+  // One recentring step left the origin 2·10²² from the closest approach; the hit point's pair
+  // came out with hi exactly on the axis and lo 4·10⁵ off it, the Newton step's slope at hi
+  // was 5·10⁻²⁵⁶, and the step 5·10²⁵⁴: t = 5·10²⁵⁴ and a NaN normal. The exact answer is a
+  // miss (the certified mode's); the accurate mode promises nothing on a ray this far, but a
+  // hit it reports must be a hit.
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix.row(0) << 2.1213203435596424, -1.4142135623730951, 0, -1.0208471007628154e+39;
+  matrix.row(1) << 2.1213203435596424, 1.4142135623730951, 0, 3.6455610097781987e-304;
+  matrix.row(2) << 2.0398824284486718e-317, 0, 1, 8.4879831638610893e-314;
+  const Transform m = Transform::from_matrix(matrix);
+  Ray ray{{3, 4, 1.1052765683199525e-155}, {-2.0199330873833707e+62, -5.4635469005908501e-108, 1.3581322414609265e-312}};
+  ray.t_min = -5.4635469005579989e-108;
+  REQUIRE_FALSE(range_error(m, ray).has_value());
+  for (const cases::AnyShape& shape : shapes()) {
+    CAPTURE(cases::shape_name(shape));
+    const Answers answers = answer(shape, m, ray);
+    if (!answers.accurate) continue;
+    CHECK(std::isfinite(answers.accurate->t));
+    CHECK(answers.accurate->t > ray.t_min);
+    CHECK(std::abs(answers.accurate->normal.norm() - 1) <= 4 * unit_roundoff<double>);
+  }
+}
+
+TEST_CASE("Extreme, an object direction that overflows is not decided by the balls", "[extreme][reference]") {
+  // Found by the fuzz target once it checked every decided answer against the rationals
+  // (fuzz/corpus/kernel/overflowed-object-direction): a plane scaled 1.7e-305 in z, a world
+  // direction of 4.4e14, so the object direction's v_z overflows to −∞ while its bound, for
+  // rounding, is 2.6e304. The balls divided by that "ball" and decided a hit at t = 0 with an
+  // enclosure of ±8.4e-323; the exact t is 6.3e-321. Now enclose() leaves it to the rationals.
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix(0, 0) = 1e-300;
+  matrix(1, 1) = 1e-300;
+  matrix(2, 2) = 1.687639418697787e-305;
+  matrix(2, 3) = 1.8899025013284457e-314;
+  const Transform m = Transform::from_matrix(matrix);
+  Ray ray{{0, 0, 2.7590915845489297e-306}, {0, 0, -438935188669344}};
+  ray.t_min = -2.2189163943588732e-128;
+  REQUIRE(to_object_space(m, ray).direction.z() == -INFINITY);
+  for (const cases::AnyShape& shape : shapes()) {
+    CAPTURE(cases::shape_name(shape));
+    const Answers answers = answer(shape, m, ray);
+    REQUIRE(answers.certified.hit.has_value() == answers.exact.hit.has_value());
+    if (!answers.exact.hit) continue;
+    CHECK(answers.certified.t_lo <= answers.exact.hit->t_floor);
+    CHECK(answers.certified.t_hi >= answers.exact.hit->t_ceil);
+  }
+}

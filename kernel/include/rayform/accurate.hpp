@@ -317,15 +317,15 @@ template <class Shape>
 
 /// The Newton steps and the answer, for a fast hit `found` at object point `p` (pairs) on a
 /// line of object direction `direction`, at line parameter s0 = found.hit.t measured from a
-/// point `shift` along the world ray. One Newton step on the part's implicit function, by
-/// Dot2 along the line, and a second when the first moved s by more than 2^-32 of it; then
-/// t = shift + s rounded once. The normal is the part's gradient at the refined point, taken
+/// point `shift` (a pair) along the world ray. One Newton step on the part's implicit
+/// function, by Dot2 along the line, and a second when the first moved s by more than 2^-32
+/// of it; then t = shift + s rounded once. The normal is the part's gradient at the refined point, taken
 /// to the world by the inverse transpose (solved against Aᵀ with refinement for affine
 /// transforms). Should the refined t leave (t_min, t_max) (a hit within rounding of a bound),
 /// the fast answer is returned instead.
 template <class Shape>
 RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, const Ray& ray, const PartHit& found,
-                                              Vector3Pair p, const Vector3Pair& direction, double shift) {
+                                              Vector3Pair p, const Vector3Pair& direction, DoubleDouble shift) {
   const Transform& m = instance.world_from_object;
   const Eigen::Vector3d& v = direction.hi;
   const double s0 = found.hit.t;
@@ -351,9 +351,9 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
     correction += delta;
   }
   double t = s0 - correction;
-  if (shift != 0) {
-    const DoubleDouble sum = two_sum(shift, s0);
-    t = sum.hi + (sum.lo - correction);
+  if (shift.hi != 0) {
+    const DoubleDouble sum = two_sum(shift.hi, s0);
+    t = sum.hi + ((sum.lo + shift.lo) - correction);
   }
   if (!in_interval(ray, t)) return fast_answer(instance, ray);
 
@@ -388,18 +388,33 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
 /// The accurate mode for an object-space origin farther than k_recentring_distance (or NaN):
 /// the object ray as pairs, refined against M, recentred to its closest approach to the
 /// object's centre (as Mitsuba 3 does for spheres), decided there by the fast kernel, then
-/// refined_hit. Out of line: the benign rays never come here.
+/// refined_hit. A recentring step s = −o·v/(v·v), rounded, leaves about u of the origin's
+/// component along v, so from |o| beyond about 2^10/u one step still leaves the origin beyond
+/// k_recentring_distance: the steps repeat while the last moved the origin by more than that
+/// (from the fuzz target's 4e38: four, the last moving it by 3e-11; about 20 from 1e308, so
+/// at most 24), their sum kept as a pair. The hit point's pair is renormalised: it cancels
+/// from the origin's size to the object's, and the Newton step takes its slope at hi alone (a
+/// point whose hi had cancelled to the cone's axis, lo 4e5 off it, gave a step of 5e254).
+/// Out of line: the benign rays never come here.
 template <class Shape>
 [[gnu::noinline]] std::optional<Hit> intersect_accurate_far(const Instance<Shape>& instance, const Ray& ray) {
   const ObjectRayPair r = object_ray_pair(instance.world_from_object, ray);
   const Eigen::Vector3d& v = r.direction.hi;
-  double shift = -r.origin.hi.dot(v) / v.dot(v);
-  if (!std::isfinite(shift)) shift = 0;
-  const Vector3Pair origin = shift == 0 ? r.origin : renormalised(add_scaled(r.origin, shift, r.direction));
-  const Ray local{origin.hi, v, ray.t_min - shift, ray.t_max - shift};
+  Vector3Pair origin = r.origin;
+  DoubleDouble shift{0, 0};
+  for (int i = 0; i < 24; ++i) {
+    const double step = -origin.hi.dot(v) / v.dot(v);
+    if (!std::isfinite(step) || step == 0) break;
+    origin = renormalised(add_scaled(origin, step, r.direction));
+    const DoubleDouble sum = two_sum(shift.hi, step);
+    shift = {sum.hi, shift.lo + sum.lo};
+    if (!(std::abs(step) * v.norm() > k_recentring_distance)) break;
+  }
+  const Ray local{origin.hi, v, ray.t_min - shift.hi, ray.t_max - shift.hi};
   const std::optional<PartHit> found = part_hit(instance.shape, local);
   if (!found) return std::nullopt;
-  return refined_hit(instance, ray, *found, add_scaled(origin, found->hit.t, r.direction), r.direction, shift);
+  return refined_hit(instance, ray, *found, renormalised(add_scaled(origin, found->hit.t, r.direction)), r.direction,
+                     shift);
 }
 
 /// The object point A⁻¹·((o − c) + t·d) of the world ray's point at t, as pairs. Identity and
@@ -666,7 +681,7 @@ template <class Shape, class Faces>
   }();
   if (!crossing) {
     return refined_hit(instance, ray, found, object_point_pair(m, ray, found.hit.t, r),
-                       {r.direction, Eigen::Vector3d::Zero()}, 0);
+                       {r.direction, Eigen::Vector3d::Zero()}, {0, 0});
   }
   if (!in_interval(ray, crossing->t)) return fast_answer(instance, ray);
   Eigen::Vector3d object_point = at(r, crossing->t);
@@ -701,7 +716,7 @@ std::optional<Hit> accurate_query(const Instance<Shape>& instance, const FacePla
     return detail::face_hit_by_division(instance, ray, *found);
   }
   return detail::refined_hit(instance, ray, *found, detail::object_point_pair(m, ray, found->hit.t, r),
-                             {r.direction, Eigen::Vector3d::Zero()}, 0);
+                             {r.direction, Eigen::Vector3d::Zero()}, {0, 0});
 }
 }  // namespace detail
 

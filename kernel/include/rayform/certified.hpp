@@ -119,8 +119,13 @@ RAYFORM_INLINE ObjectRayRadii radii(const Ray& world_ray, const ObjectRayBound& 
   return r;
 }
 
-/// The ball ray: the fast kernel's object ray as midpoints, the bound as radii.
+/// The ball ray: the fast kernel's object ray as midpoints, the bound as radii. The radii
+/// bound roundings, not overflow: an object-ray component that overflowed to ±∞ (or became
+/// NaN) has an exact value the radius does not reach, so the balls do not decide it (the fuzz
+/// target's plane scaled 1.7e-305 in z under a direction of 4.4e14: v_z = −∞ with radius
+/// 2.6e304, and the balls decided a hit at t = 0, the exact t being 6.3e-321).
 inline BasicRay<Ball> enclose(const Ray& object_ray, const ObjectRayRadii& radii) {
+  if (!object_ray.origin.allFinite() || !object_ray.direction.allFinite()) throw Undecided();
   const double ro = radii.origin, rv = radii.direction;
   BasicRay<Ball> r;
   for (int i = 0; i < 3; ++i) {
