@@ -82,6 +82,7 @@ TEST_CASE("Eval, each kind of bad line is answered in its place and the run goes
       {R"({"id":"s","shape":"sphere","transform":{"matrix":[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,1,1]]},"ray":{"origin":[0,0,5],"direction":[0,0,-1]}})", "bottom row"},
       {R"({"id":"s","shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,0]}})", "direction is zero"},
       {R"({"id":"s","shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1],"t_min":2,"t_max":1}})", "t_min must be less than t_max"},
+      {R"({"id":"s","shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1],"t_min":0,"t_max":5e-324}})", "no double lies between"},
       {R"({"id":"s","shape":"sphere","transform":[],"ray":{"origin":[0,"x",5],"direction":[0,0,-1]}})", "ray.origin[1] must be a number"},
       {R"({"id":"s","shape":"sphere","transform":[],"ray":{"origin":[0,5],"direction":[0,0,-1]}})", "array of 3 numbers"},
       {R"({"id":"s","shape":"sphere","transform":[],"ray":{"origin":[0,0,5],"direction":[0,0,-1],"tmax":3}})", "unknown field \"tmax\""},

@@ -128,6 +128,11 @@ TEST_CASE("Sphere, a zero or non-finite direction is refused by ray_error", "[sp
   CHECK(ray_error(Ray{{0, 0, 0}, {0, 0, 1}, 2, 1}).has_value());
   CHECK(ray_error(Ray{{0, 0, 0}, {0, 0, 1}, 1, 1}).has_value());
   CHECK_FALSE(ray_error(Ray{{0, 0, 0}, {0, 0, 1}}).has_value());
+  // An open interval that holds no double, (0, 2^-1074), and the narrowest that holds one.
+  CHECK(ray_error(Ray{{0, 0, 0}, {0, 0, 1}, 0, 0x1p-1074}) ==
+        std::optional<std::string>("no double lies between t_min and t_max"));
+  CHECK(ray_error(Ray{{0, 0, 0}, {0, 0, 1}, -INFINITY, -std::numeric_limits<double>::max()}).has_value());
+  CHECK_FALSE(ray_error(Ray{{0, 0, 0}, {0, 0, 1}, 0, 0x1p-1073}).has_value());
   // A NaN ray that skipped the check misses instead of answering garbage.
   CHECK_FALSE(intersect(unit_sphere(), Ray{{0, 0, 0}, {0, std::nan(""), 1}}));
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
@@ -34,6 +35,9 @@ std::optional<std::string> ray_error(const BasicRay<T>& ray) {
   if (std::isnan(ray.t_min) || std::isnan(ray.t_max)) return "t_min or t_max is NaN";
   if (!(ray.t_min < ray.t_max)) return "t_min must be less than t_max";
   if (ray.t_min == std::numeric_limits<T>::infinity()) return "t_min is +infinity";
+  // (0, 2^-1074) holds no double: a hit there has no t to report (fuzz_kernel found the
+  // certified mode's t falling onto a bound).
+  if (std::nextafter(ray.t_min, ray.t_max) == ray.t_max) return "no double lies between t_min and t_max";
   return std::nullopt;
 }
 
