@@ -88,6 +88,15 @@ Eigen::Matrix4d overflowed_inverse_norm_matrix() {
   return matrix;
 }
 
+/// The certified answer against the reference: the same hit or miss, and for a hit an
+/// enclosure that holds the exact t (t_floor and t_ceil, the doubles either side of it).
+void require_certified_matches_reference(const Answers& a) {
+  REQUIRE(a.certified.hit.has_value() == a.exact.hit.has_value());
+  if (!a.exact.hit) return;
+  CHECK(a.certified.t_lo <= a.exact.hit->t_floor);
+  CHECK(a.certified.t_hi >= a.exact.hit->t_ceil);
+}
+
 }  // namespace
 
 TEST_CASE("Extreme, objects of size 1e±300 seen from as far: every mode answers right", "[extreme][reference]") {
@@ -337,10 +346,7 @@ TEST_CASE("Extreme, an inverse whose norm overflows leaves every certified query
       const Answers answers = answer(shape, m, ray);
       if (ray.origin == through.origin) REQUIRE(answers.exact.hit.has_value());  // it crosses every shape
       CHECK(answers.certified.exact_fallback);
-      REQUIRE(answers.certified.hit.has_value() == answers.exact.hit.has_value());
-      if (!answers.exact.hit) continue;
-      CHECK(answers.certified.t_lo <= answers.exact.hit->t_floor);
-      CHECK(answers.certified.t_hi >= answers.exact.hit->t_ceil);
+      require_certified_matches_reference(answers);
     }
   }
 }
@@ -357,11 +363,8 @@ TEST_CASE("Extreme, an exact t beyond the largest double, bracketed by a walk th
   for (const cases::AnyShape& shape : shapes()) {
     CAPTURE(cases::shape_name(shape));
     const Answers answers = answer(shape, m, ray);
-    REQUIRE(answers.certified.hit.has_value() == answers.exact.hit.has_value());
-    if (!answers.exact.hit) continue;
-    CHECK(answers.certified.t_lo <= answers.exact.hit->t_floor);
-    CHECK(answers.certified.t_hi >= answers.exact.hit->t_ceil);
-    CHECK(answers.certified.hit->t < INFINITY);
+    require_certified_matches_reference(answers);
+    if (answers.certified.hit) CHECK(answers.certified.hit->t < INFINITY);
   }
   // The sphere's exact t is beyond the largest double: t is that double, t_hi = ∞.
   const Answers sphere = answer(Sphere{}, m, ray);
@@ -426,7 +429,7 @@ TEST_CASE("Extreme, a ray leaving the cone's apex upward: certified decides the 
   CHECK_FALSE(answers.certified.exact_fallback);
 }
 
-TEST_CASE("Extreme, origins beyond 2^10/u object units: the accurate mode recentres until near", "[extreme][reference]") {
+TEST_CASE("Extreme, exact rays from 2^66 to 2^128 object units: the accurate far path stays faithful", "[extreme][reference]") {
   // One recentring step s = −o·v/(v·v), rounded, leaves about u of the origin's offset along
   // the ray: from 2^n object units, 2^(n−53). The steps now repeat while the last moved the
   // origin by more than k_recentring_distance. (These rays are answered right with one step
@@ -443,7 +446,7 @@ TEST_CASE("Extreme, origins beyond 2^10/u object units: the accurate mode recent
       REQUIRE(answers.exact.hit.has_value());
       REQUIRE(answers.accurate.has_value());
       CHECK(std::abs(answers.accurate->t - answers.exact.hit->rounded.t) <= one_ulp(answers.exact));
-      CHECK(std::abs(answers.accurate->normal.norm() - 1) <= 4 * unit_roundoff<double>);
+      CHECK(std::abs(answers.accurate->normal.norm() - 1) <= 4 * unit_roundoff<double>);  // require_right's 4u
     }
   }
 }
@@ -470,7 +473,7 @@ TEST_CASE("Extreme, a far hit point whose pair cancels to the cone's axis takes 
     if (!answers.accurate) continue;
     CHECK(std::isfinite(answers.accurate->t));
     CHECK(answers.accurate->t > ray.t_min);
-    CHECK(std::abs(answers.accurate->normal.norm() - 1) <= 4 * unit_roundoff<double>);
+    CHECK(std::abs(answers.accurate->normal.norm() - 1) <= 4 * unit_roundoff<double>);  // require_right's 4u
   }
 }
 
@@ -491,10 +494,6 @@ TEST_CASE("Extreme, an object direction that overflows is not decided by the bal
   REQUIRE(to_object_space(m, ray).direction.z() == -INFINITY);
   for (const cases::AnyShape& shape : shapes()) {
     CAPTURE(cases::shape_name(shape));
-    const Answers answers = answer(shape, m, ray);
-    REQUIRE(answers.certified.hit.has_value() == answers.exact.hit.has_value());
-    if (!answers.exact.hit) continue;
-    CHECK(answers.certified.t_lo <= answers.exact.hit->t_floor);
-    CHECK(answers.certified.t_hi >= answers.exact.hit->t_ceil);
+    require_certified_matches_reference(answer(shape, m, ray));
   }
 }

@@ -121,7 +121,7 @@ TEST_CASE("Sphere, scaling the direction by k divides t by k", "[sphere]") {
   CHECK(three->t == 4.0 / 3.0);
 }
 
-TEST_CASE("Sphere, a zero or non-finite direction is refused by ray_error", "[sphere]") {
+TEST_CASE("Sphere, a zero or non-finite direction, or bounds with no double between, are refused by ray_error", "[sphere]") {
   CHECK(ray_error(Ray{{0, 0, 0}, {0, 0, 0}}) == std::optional<std::string>("ray direction is zero"));
   CHECK(ray_error(Ray{{0, 0, 0}, {0, -0.0, 0}}).has_value());
   CHECK(ray_error(Ray{{0, 0, 0}, {0, std::nan(""), 0}}).has_value());

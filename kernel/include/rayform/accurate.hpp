@@ -400,15 +400,16 @@ template <class Shape>
 [[gnu::noinline]] std::optional<Hit> intersect_accurate_far(const Instance<Shape>& instance, const Ray& ray) {
   const ObjectRayPair r = object_ray_pair(instance.world_from_object, ray);
   const Eigen::Vector3d& v = r.direction.hi;
+  const double squared_length = v.dot(v), length = v.norm();
   Vector3Pair origin = r.origin;
   DoubleDouble shift{0, 0};
   for (int i = 0; i < 24; ++i) {
-    const double step = -origin.hi.dot(v) / v.dot(v);
+    const double step = -origin.hi.dot(v) / squared_length;
     if (!std::isfinite(step) || step == 0) break;
     origin = renormalised(add_scaled(origin, step, r.direction));
     const DoubleDouble sum = two_sum(shift.hi, step);
     shift = {sum.hi, shift.lo + sum.lo};
-    if (!(std::abs(step) * v.norm() > k_recentring_distance)) break;
+    if (!(std::abs(step) * length > k_recentring_distance)) break;  // moved less than 1024 units
   }
   const Ray local{origin.hi, v, ray.t_min - shift.hi, ray.t_max - shift.hi};
   const std::optional<PartHit> found = part_hit(instance.shape, local);
