@@ -497,3 +497,27 @@ TEST_CASE("Extreme, an object direction that overflows is not decided by the bal
     require_certified_matches_reference(answer(shape, m, ray));
   }
 }
+
+TEST_CASE("Extreme, an object direction that overflows is not decided by the mesh's static filter",
+          "[extreme][reference]") {
+  // Found by fuzz_kernel on 2026-12-20 (fuzz/corpus/kernel/mesh-overflowed-direction): the
+  // matrix of the test above with two more entries, and a world direction of −1.9e5, so the
+  // object direction is (0, 8.2e306, −∞). The mesh's filter divides by |v_z| − r_v: the shear
+  // came out exact zeros, every face's crossing at t = 0, before t_min = 1.6e-311, and it
+  // decided a miss; the exact t is 1.04e-310. It now leaves an infinite v_k undecided.
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix(0, 0) = 1e-300;
+  matrix(0, 3) = 4.4501477170144028e-308;
+  matrix(1, 1) = 1e-300;
+  matrix(1, 2) = 7.291121910910213e-304;
+  matrix(2, 2) = 1.687639418697787e-305;
+  matrix(2, 3) = 1.8899025013284457e-314;
+  const Transform m = Transform::from_matrix(matrix);
+  Ray ray{{0, 1.657809211691619e-316, 2.7590915845489297e-306}, {0, 0, -188820.37500043213}};
+  ray.t_min = 1.612821334751955e-311;
+  REQUIRE(to_object_space(m, ray).direction.z() == -INFINITY);
+  for (const cases::AnyShape& shape : shapes()) {
+    CAPTURE(cases::shape_name(shape));
+    require_certified_matches_reference(answer(shape, m, ray));
+  }
+}

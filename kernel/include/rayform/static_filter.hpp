@@ -628,7 +628,11 @@ inline StaticFilter mesh_static_filter(const Mesh& mesh, const Ray& r, double ro
   StaticFilter out;
   const ShearedRay<double> sheared(r);
   const double vk = r.direction[sheared.kz];
-  if (!(std::abs(vk) >= 2 * rv) || vk == 0) return out;
+  // An overflowed direction (kz is the largest component, so any infinite one is v_k) is not
+  // within its bound of the exact one: its shear came out exact zeros, every crossing at t = 0
+  // (the fuzz target's mesh scaled 1.7e-305 in z: a decided miss, the exact t being 1e-310).
+  // The other filters' bounds go to ∞ through reciprocal_bound; this one divides.
+  if (!(std::abs(vk) >= 2 * rv) || vk == 0 || !(std::abs(vk) < k_infinity)) return out;
   const double sz = std::abs(sheared.sz);
   const double p = safety * (mesh.extent() + r.origin.cwiseAbs().maxCoeff());
   const double z = safety * sz * p;
