@@ -222,3 +222,30 @@ TEST_CASE("Accurate, faces of a tiny object far from the world origin: a fast t 
     CHECK(far_off >= 10);  // coverage only: the division branch ran
   }
 }
+
+TEST_CASE("Accurate, grazing rays whose fast t lies between two nearly equal roots: no worse than fast",
+          "[accurate][reference]") {
+  // Outside the mode's promise, but it must not make things worse: on these three grazing cases
+  // of `rayform generate grazing --cases 7000 --seed 5` the fast s0 sits near the vertex of the
+  // line's quadratic, Newton's first step overshot by up to 10% of t and its second came half
+  // of the way back, leaving t 1.5·10¹⁴ to 3.6·10¹⁴ ulps off where the fast t is 2.2·10⁷ to
+  // 4.5·10⁷ ulps off (refined_hit now answers fast there: a second step against the first by
+  // more than 0.45 of it).
+  const cases::Evaluator accurate = cases::evaluator("accurate"), fast = cases::evaluator("fast");
+  long checked = 0;
+  for (const cases::Case& c : cases::suite_cases("grazing", "all", 7000, 5)) {
+    const std::string id = c.id.get<std::string>();
+    if (id != "grazing-cylinder-7" && id != "grazing-cylinder-986" && id != "grazing-sphere-448") continue;
+    CAPTURE(id);
+    const auto exact = cases::exact_answer(c);
+    const auto a = accurate(c), f = fast(c);
+    REQUIRE(exact.hit.has_value());
+    REQUIRE(a.has_value());
+    REQUIRE(f.has_value());
+    const double exact_t = exact.hit->rounded.t;
+    CAPTURE(a->t, f->t, exact_t);
+    REQUIRE(ulp_distance(a->t, exact_t) <= ulp_distance(f->t, exact_t));
+    ++checked;
+  }
+  REQUIRE(checked == 3);
+}

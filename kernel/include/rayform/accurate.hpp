@@ -345,9 +345,20 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   // below 2^-55·|s0|, a quarter of t's ulp, for every C ≤ 512; otherwise a second step. (The
   // previous 2^-26 let 2–6 ulp errors through when the fast object ray had cancelled, a 10⁻³
   // object 10⁶ from the world origin: properties_reference.cpp's accurate property.)
+  // Near tangency the two roots are m ± h with h small, and a fast s0 = m + αh between them
+  // (0 < α < 1) has a nearly zero slope: Newton's first step overshoots to m + h(1 + α²)/(2α),
+  // the second comes back toward m + h, and |δ₂/δ₁| = (1 − α²)/(2(1 + α²)). After both steps s
+  // is h(1 − α)⁴/(4α(1 + α²)) from that root, nearer than s0's h(1 − α) only for α above about
+  // 0.15, where |δ₂/δ₁| is below 0.478. So a second step against the first by more than 0.45
+  // of it gives the fast answer (grazing-cylinder-7 of `rayform generate grazing --seed 5`: α
+  // near 0, a first step of 0.32, 10% of t, a second of −0.16, and t 3.6·10¹⁴ ulps off where
+  // the fast t is 4.5·10⁷). From outside both roots the steps go the same way, and near a
+  // root |δ₂| ≈ C·δ₁²/|s0| is far below 0.45·|δ₁|: neither is affected.
   if (std::abs(delta) > 0x1p-32 * std::abs(s0)) {
+    const double first = delta;
     p = add_scaled(p, -delta, direction);
     delta = newton_step();
+    if (delta * first < 0 && std::abs(delta) > 0.45 * std::abs(first)) return fast_answer(instance, ray);
     correction += delta;
   }
   double t = s0 - correction;
