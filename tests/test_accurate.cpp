@@ -225,18 +225,22 @@ TEST_CASE("Accurate, faces of a tiny object far from the world origin: a fast t 
 
 TEST_CASE("Accurate, grazing rays whose fast t lies between two nearly equal roots: no worse than fast",
           "[accurate][reference]") {
-  // Outside the mode's promise, but it must not make things worse: on these three grazing cases
-  // of `rayform generate grazing --cases 7000 --seed 5` the fast s0 sits near the vertex of the
-  // line's quadratic, Newton's first step overshot by up to 10% of t and its second came half
-  // of the way back, leaving t 1.5·10¹⁴ to 3.6·10¹⁴ ulps off where the fast t is 2.2·10⁷ to
-  // 4.5·10⁷ ulps off (refined_hit now answers fast there: a second step against the first by
-  // more than 0.45 of it).
+  // Outside the mode's promise, but it must not make things worse. Three grazing cases, as
+  // `rayform generate grazing --cases 7000 --seed 5` writes them in a GCC build (written out
+  // here: a Clang build draws the generator's arguments in another order, so its suite
+  // differs). The fast s0 sits near the vertex of the line's quadratic: Newton's first step
+  // overshot by up to 10% of t and its second came half of the way back, leaving t
+  // 1.5·10¹⁴ to 3.6·10¹⁴ ulps off where the fast t is 2.2·10⁷ to 4.5·10⁷ ulps off
+  // (refined_hit now answers fast there: a second step against the first by more than 0.45
+  // of it). The exact t is the reference's.
   const cases::Evaluator accurate = cases::evaluator("accurate"), fast = cases::evaluator("fast");
-  long checked = 0;
-  for (const cases::Case& c : cases::suite_cases("grazing", "all", 7000, 5)) {
-    const std::string id = c.id.get<std::string>();
-    if (id != "grazing-cylinder-7" && id != "grazing-cylinder-986" && id != "grazing-sphere-448") continue;
-    CAPTURE(id);
+  for (const char* line : {
+           R"({"id":"grazing-cylinder-7","shape":"cylinder","transform":[{"scale":[0.4064418315941571,1.3000539364413144,3.4788676518874198]},{"rotate_x":130.15682864228836},{"rotate_y":-87.7139842557585},{"rotate_z":-69.03808521629041},{"translate":[-5.952944831419852,-8.034232702968746,-3.909656190252817]}],"ray":{"origin":[-3.2724870899003102,-12.618940012191542,-2.6011867311011736],"direction":[-1.5108141112070912,0.8439559291701824,-0.3338602697550363],"t_min":0.0}})",
+           R"({"id":"grazing-sphere-448","shape":"sphere","transform":[{"scale":[5.649343044952864,2.0537503299096707,0.291059212603574]},{"rotate_x":-89.53516990683804},{"rotate_y":120.7453359029866},{"rotate_z":85.74151459833053},{"translate":[0.46466604081512486,-2.559443218963322,7.051615546966389]}],"ray":{"origin":[0.33190249497432445,-1.8503688988388922,-9.407959334659171],"direction":[-0.038718870701856506,-0.35622334211411594,2.3298486800992833],"t_min":0.0}})",
+           R"({"id":"grazing-cylinder-986","shape":"cylinder","transform":[{"scale":[0.39480861267281275,4.2386509447572225,3.884661166156072]},{"rotate_x":136.87917761278362},{"rotate_y":87.71710249879595},{"rotate_z":97.50435408595024},{"translate":[3.3471671213731966,0.09377508977122417,5.2032010272900955]}],"ray":{"origin":[0.9354234940990946,-1.3789808963593708,3.158872967555514],"direction":[1.3236185346226097,1.585063602398351,0.6340093737891617],"t_min":0.0}})",
+       }) {
+    const cases::Case c = cases::parse_case(nlohmann::json::parse(line));
+    CAPTURE(c.id.dump());
     const auto exact = cases::exact_answer(c);
     const auto a = accurate(c), f = fast(c);
     REQUIRE(exact.hit.has_value());
@@ -245,7 +249,5 @@ TEST_CASE("Accurate, grazing rays whose fast t lies between two nearly equal roo
     const double exact_t = exact.hit->rounded.t;
     CAPTURE(a->t, f->t, exact_t);
     REQUIRE(ulp_distance(a->t, exact_t) <= ulp_distance(f->t, exact_t));
-    ++checked;
   }
-  REQUIRE(checked == 3);
 }
