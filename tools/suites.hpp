@@ -47,7 +47,10 @@ ObjectRay boundary_object_ray(const std::string& shape, std::mt19937_64& rng);
 ObjectRay grazing_object_ray(const std::string& shape, std::mt19937_64& rng);
 
 /// `count` cases of a suite family for one shape (a name from shape_names()) or for "all"
-/// (shapes in turn), deterministic in `seed`, as JSON case objects.
+/// (shapes in turn), deterministic in `seed` for a given compiler, as JSON case objects. Not
+/// across compilers: several draws are arguments of one call (Eigen::Vector3d(draw(), draw(),
+/// draw())), whose order C++ leaves unspecified, and GCC and Clang differ (a Clang build's
+/// scales come out reversed). The suites quoted in docs/ are a GCC build's.
 /// benign: M = Tr·Rz·Ry·Rx·Sc with log-uniform scales in [0.1, 10], angles uniform in
 /// (−180°, 180°), centres within 10 of the origin. Even cases hit by construction: from 3 to 30
 /// object radii away in object space, aimed at a point at least 0.1 deep inside the solid (on
