@@ -8,7 +8,6 @@
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cstdint>
-#include <cstring>
 
 #include "kernel_invariants.hpp"
 #include "suites.hpp"
@@ -18,12 +17,7 @@ using fuzzing::check;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   FuzzedDataProvider input(data, size);
-  const auto number = [&] {
-    double x = 0;
-    const auto bytes = input.ConsumeBytes<std::uint8_t>(sizeof x);
-    if (!bytes.empty()) std::memcpy(&x, bytes.data(), bytes.size());
-    return x;
-  };
+  const auto number = [&] { return fuzzing::take<double>(input); };
   Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 4; ++j) matrix(i, j) = number();

@@ -10,18 +10,17 @@
 // accurate mode's promise: the exact hit or miss, and t faithful (inside the rationals' bracket
 // of the exact t between adjacent doubles).
 //
-// Input: family (1 byte, mod 8), shape (1 byte, mod 7), case index (1 byte, mod 6: the families
-// alternate hit and miss, t_min = 0 and t_min > 0, and the flat axis, by index), seed (8
-// bytes, little-endian), then up to 8 steps of a field (1 byte, mod 20: the matrix's 12 entries row by row,
-// origin x y z, direction x y z, t_min, t_max) and a signed number of ulps (4 bytes), all read from the front. The
-// case's transform keeps its closed-form inverse unless a step moves a matrix entry; then the
-// moved matrix goes through Transform::from_matrix.
+// Input, read from the front: family (1 byte, mod 8), shape (1 byte, mod 7), case index (1
+// byte, mod 6: the families alternate hit and miss, t_min = 0 and t_min > 0, and the flat axis,
+// by index), seed (8 bytes, little-endian), then up to 8 steps, each a field (1 byte, mod 20:
+// the matrix's 12 entries row by row, origin x y z, direction x y z, t_min, t_max) and a signed
+// number of ulps (4 bytes). The case's transform keeps its closed-form inverse unless a step
+// moves a matrix entry; then the moved matrix goes through Transform::from_matrix.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <limits>
 #include <type_traits>
 #include <variant>
@@ -50,26 +49,16 @@ double moved_by_ulps(double x, std::int32_t steps) {
   return out;
 }
 
-/// The next sizeof(T) bytes from the front as a T (zeros past the end). FuzzedDataProvider's
-/// ConsumeIntegral takes its bytes from the back, which would not keep the layout above.
-template <class T>
-T take(FuzzedDataProvider& input) {
-  T x{};
-  const auto bytes = input.ConsumeBytes<std::uint8_t>(sizeof x);
-  if (!bytes.empty()) std::memcpy(&x, bytes.data(), bytes.size());
-  return x;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   FuzzedDataProvider input(data, size);
   const auto families = cases::suite_names();
   const auto& shapes = cases::shape_names();
-  const std::string& family = families[take<std::uint8_t>(input) % families.size()];
-  const std::string& shape = shapes[take<std::uint8_t>(input) % shapes.size()];
-  const std::size_t index = take<std::uint8_t>(input) % 6;
-  const auto seed = take<std::uint64_t>(input);
+  const std::string& family = families[fuzzing::take<std::uint8_t>(input) % families.size()];
+  const std::string& shape = shapes[fuzzing::take<std::uint8_t>(input) % shapes.size()];
+  const std::size_t index = fuzzing::take<std::uint8_t>(input) % 6;
+  const auto seed = fuzzing::take<std::uint64_t>(input);
   const cases::Case c = cases::suite_cases(family, shape, index + 1, seed).back();
 
   Eigen::Matrix4d matrix = c.transform.world_from_object();
@@ -77,8 +66,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   bool matrix_moved = false, moved = false;
   for (int step = 0; step < 8 && input.remaining_bytes() > 0; ++step) {
     moved = true;
-    const int field = take<std::uint8_t>(input) % 20;
-    const auto ulps = take<std::int32_t>(input);
+    const int field = fuzzing::take<std::uint8_t>(input) % 20;
+    const auto ulps = fuzzing::take<std::int32_t>(input);
     if (field < 12) {
       double& entry = matrix(field / 4, field % 4);
       entry = moved_by_ulps(entry, ulps);

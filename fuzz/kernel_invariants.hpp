@@ -2,14 +2,29 @@
 // fuzz_kernel.cpp's and fuzz_suites.cpp's opening comments).
 #pragma once
 
+#include <fuzzer/FuzzedDataProvider.h>
+
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <optional>
 
 #include "rayform/certified.hpp"
 #include "rayform/rayform.hpp"
 
 namespace rayform::fuzzing {
+
+/// The next sizeof(T) bytes from the front as a T (zeros past the end). FuzzedDataProvider's
+/// ConsumeIntegral takes its bytes from the back, which would not keep a layout read in order.
+template <class T>
+T take(FuzzedDataProvider& input) {
+  T x{};
+  const auto bytes = input.ConsumeBytes<std::uint8_t>(sizeof x);
+  if (!bytes.empty()) std::memcpy(&x, bytes.data(), bytes.size());
+  return x;
+}
 
 [[noreturn]] inline void fail(const char* shape, const char* what, const Ray& ray) {
   std::fprintf(stderr, "kernel fuzz invariant broken, %s: %s\nray origin %.17g %.17g %.17g direction %.17g %.17g %.17g (%.17g, %.17g)\n",

@@ -350,8 +350,8 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   // the second comes back toward m + h, and |δ₂/δ₁| = (1 − α²)/(2(1 + α²)). After both steps s
   // is h(1 − α)⁴/(4α(1 + α²)) from that root, nearer than s0's h(1 − α) only for α above about
   // 0.15, where |δ₂/δ₁| is below 0.478. So a second step against the first by more than 0.45
-  // of it gives the fast answer (grazing-cylinder-7 of `rayform generate grazing --seed 5`: α
-  // near 0, a first step of 0.32, 10% of t, a second of −0.16, and t 3.6·10¹⁴ ulps off where
+  // of it gives the fast answer (grazing-cylinder-7 of a GCC build's `rayform generate grazing
+  // --cases 7000 --seed 5`: α near 0, a first step of 0.32, 10% of t, a second of −0.16, and t 3.6·10¹⁴ ulps off where
   // the fast t is 4.5·10⁷). From outside both roots the steps go the same way, and near a
   // root |δ₂| ≈ C·δ₁²/|s0| is far below 0.45·|δ₁|: neither is affected.
   if (std::abs(delta) > 0x1p-32 * std::abs(s0)) {
