@@ -166,7 +166,7 @@ inline cases::ObjectRay object_ray(const std::string& shape, RayKind kind, std::
     case RayKind::aimed: return cases::benign_object_ray(shape, true, rng);
     case RayKind::missing: return cases::benign_object_ray(shape, false, rng);
     case RayKind::inside: {
-      const Eigen::Vector3d d = Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 1e-3);
+      const Eigen::Vector3d d = cases::drawn_vector([&] { return unit(rng); }) + Eigen::Vector3d(0, 0, 1e-3);
       return {cases::interior_point(shape, rng), d};
     }
     case RayKind::boundary: return cases::boundary_object_ray(shape, rng);

@@ -183,8 +183,8 @@ TEST_CASE("Accurate, prepared instances answer as unprepared ones, bit for bit",
       }
     }
     // Coverage only: measured 1024, 914, 941, 256 and 219 with GCC 12 for the plane, the disk,
-    // the box, the cylinder and the cone, and 1024, 904, 944, 252 and 188 with Clang 14, whose
-    // build draws somewhat different random suites; the caps get fewer.
+    // the box, the cylinder and the cone (a Clang build drew other suites until its draws were
+    // sequenced, and counted 1024, 904, 944, 252 and 188); the caps get fewer.
     if (shape != "sphere" && shape != "mesh") CHECK(face_hits >= (shape == "cylinder" || shape == "cone" ? 100 : 400));
   }
 }
@@ -226,9 +226,8 @@ TEST_CASE("Accurate, faces of a tiny object far from the world origin: a fast t 
 TEST_CASE("Accurate, grazing rays whose fast t lies between two nearly equal roots: no worse than fast",
           "[accurate][reference]") {
   // Outside the mode's promise, but it must not make things worse. Three grazing cases, as
-  // `rayform generate grazing --cases 7000 --seed 5` writes them in a GCC build (written out
-  // here: a Clang build draws the generator's arguments in another order, so its suite
-  // differs). The fast s0 sits near the vertex of the line's quadratic: Newton's first step
+  // `rayform generate grazing --cases 7000 --seed 5` writes them (written out here, so that the
+  // test keeps its cases should the generator change). The fast s0 sits near the vertex of the line's quadratic: Newton's first step
   // overshot by up to 10% of t and its second came half of the way back, leaving t
   // 1.5·10¹⁴ to 3.6·10¹⁴ ulps off where the fast t is 2.2·10⁷ to 4.5·10⁷ ulps off
   // (refined_hit now answers fast there: a second step against the first by more than 0.45

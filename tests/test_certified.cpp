@@ -210,14 +210,19 @@ TEST_CASE("Certified, the disk's rim test carries the error of the object ray", 
   std::uniform_int_distribution<int> offset_exponent(30, 50);
   FilterCounts n;
   for (int i = 0; i < 20000; ++i) {
-    const Eigen::Vector3d scale(std::exp2(3 * unit(rng)), std::exp2(3 * unit(rng)), std::exp2(3 * unit(rng)));
-    const Transform m = Transform::translate(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 100) *
-                        Transform::rotate_z_degrees(degrees(rng)) * Transform::rotate_y_degrees(degrees(rng)) *
-                        Transform::rotate_x_degrees(degrees(rng)) * Transform::scale(scale);
-    const Eigen::Vector2d along = Eigen::Vector2d(unit(rng), unit(rng)).normalized();  // toward a rim point
-    const Eigen::Vector2d rim = along * (1 + std::ldexp(unit(rng), -offset_exponent(rng)));
+    // Every draw sequenced (cases::drawn_vector), in the order a GCC build made them.
+    const Eigen::Vector3d scale = cases::drawn_vector([&] { return std::exp2(3 * unit(rng)); });
+    const double about_x = degrees(rng), about_y = degrees(rng), about_z = degrees(rng);
+    const Eigen::Vector3d centre = cases::drawn_vector([&] { return unit(rng); }) * 100;
+    const Transform m = Transform::translate(centre) * Transform::rotate_z_degrees(about_z) *
+                        Transform::rotate_y_degrees(about_y) * Transform::rotate_x_degrees(about_x) *
+                        Transform::scale(scale);
+    const double along_y = unit(rng);
+    const Eigen::Vector2d along = Eigen::Vector2d(unit(rng), along_y).normalized();  // toward a rim point
+    const int exponent = offset_exponent(rng);
+    const Eigen::Vector2d rim = along * (1 + std::ldexp(unit(rng), -exponent));
     const Eigen::Vector4d target = m.world_from_object() * Eigen::Vector4d(rim.x(), rim.y(), 0, 1);
-    const Eigen::Vector3d d = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+    const Eigen::Vector3d d = cases::drawn_vector([&] { return unit(rng); }).normalized();
     const double distance = std::exp2(6.6 + 10 * (unit(rng) + 1) / 2);
     const cases::Case c{nlohmann::json(i), Disk{}, m, Ray{target.head<3>() - distance * d, d}};
     CAPTURE(i, m.world_from_object(), c.ray.origin.transpose(), c.ray.direction.transpose());

@@ -53,7 +53,10 @@ TEST_CASE("Mesh, watertight: oblique rays through points of the shared diagonal 
   for (int i = 0; i < 10000; ++i) {
     const double s = 0.999 * unit(rng);
     const Eigen::Vector4d on_edge = mesh.world_from_object.world_from_object() * Eigen::Vector4d(s, s, 0, 1);
-    const Eigen::Vector3d origin(3 * unit(rng), 3 * unit(rng), 3 + unit(rng));
+    // Drawn z, y, x, one statement each (a constructor's arguments are evaluated in an
+    // unspecified order; this is GCC's).
+    const double z = unit(rng), y = unit(rng), x = unit(rng);
+    const Eigen::Vector3d origin(3 * x, 3 * y, 3 + z);
     misses += !intersect(mesh, Ray{origin, on_edge.head<3>() - origin}).has_value();
   }
   CHECK(misses == 0);

@@ -12,13 +12,27 @@ Mesh tetrahedron() {
   return Mesh({{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}}, {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}});
 }
 
-/// A random placement: per-axis scales 10^±1, any rotation, a translation within ±50.
+/// Three draws in the order z, y, x, returned as (x, y, z): the tests' random vectors are drawn
+/// through this rather than as one constructor's three arguments, whose evaluation order C++
+/// leaves unspecified (GCC's is right to left, kept here; Clang's left to right), so that a
+/// GCC and a Clang build test the same cases.
+template <class Draw>
+Eigen::Vector3d drawn_zyx(Draw&& draw) {
+  const double z = draw(), y = draw(), x = draw();
+  return {x, y, z};
+}
+
+/// A random placement: per-axis scales 10^±1, any rotation, a translation within ±50. Drawn
+/// in reverse (the scales, x first; the angles about x, y and z; the centre, x first), as a
+/// GCC build evaluated the product's factors.
 Transform placement(std::mt19937_64& random) {
   std::uniform_real_distribution<double> unit(-1, 1), angle(-180, 180);
   const auto scale = [&] { return std::pow(10.0, unit(random)); };
-  return Transform::translate({50 * unit(random), 50 * unit(random), 50 * unit(random)}) *
-         Transform::rotate_z_degrees(angle(random)) * Transform::rotate_y_degrees(angle(random)) *
-         Transform::rotate_x_degrees(angle(random)) * Transform::scale({scale(), scale(), scale()});
+  const Eigen::Vector3d scales{scale(), scale(), scale()};
+  const double about_x = angle(random), about_y = angle(random), about_z = angle(random);
+  const Eigen::Vector3d centre{50 * unit(random), 50 * unit(random), 50 * unit(random)};
+  return Transform::translate(centre) * Transform::rotate_z_degrees(about_z) * Transform::rotate_y_degrees(about_y) *
+         Transform::rotate_x_degrees(about_x) * Transform::scale(scales);
 }
 
 Scene mixed_scene(std::mt19937_64& random, int count) {
@@ -42,8 +56,8 @@ Scene mixed_scene(std::mt19937_64& random, int count) {
 
 Ray random_ray(std::mt19937_64& random) {
   std::uniform_real_distribution<double> unit(-1, 1);
-  const Eigen::Vector3d origin(80 * unit(random), 80 * unit(random), 80 * unit(random));
-  const Eigen::Vector3d target(50 * unit(random), 50 * unit(random), 50 * unit(random));
+  const Eigen::Vector3d origin = drawn_zyx([&] { return 80 * unit(random); });
+  const Eigen::Vector3d target = drawn_zyx([&] { return 50 * unit(random); });
   Ray ray{origin, target - origin};
   if (unit(random) > 0.8) ray.direction[static_cast<int>(random() % 3)] = 0;  // axis-parallel components
   if (ray.direction.isZero(0)) ray.direction = Eigen::Vector3d::UnitX();
@@ -95,9 +109,9 @@ TEST_CASE("Scene, world bounds contain every hit point of their object", "[scene
       const Bounds b = world_bounds(instance);
       for (int k = 0; k < 50; ++k) {
         const Eigen::Vector3d target = m.world_from_object().topLeftCorner<3, 3>() *
-                                           Eigen::Vector3d(unit(random), unit(random), unit(random)) +
+                                           drawn_zyx([&] { return unit(random); }) +
                                        m.world_from_object().topRightCorner<3, 1>();
-        const Eigen::Vector3d origin = target + 500 * Eigen::Vector3d(unit(random), unit(random), unit(random));
+        const Eigen::Vector3d origin = target + 500 * drawn_zyx([&] { return unit(random); });
         if (const auto hit = intersect(instance, Ray{origin, target - origin})) {
           CHECK((hit->point.array() >= b.lo.array()).all());
           CHECK((hit->point.array() <= b.hi.array()).all());
@@ -159,7 +173,8 @@ TEST_CASE("BVH, the slab test never misses a box the exact ray touches", "[scene
   int tested = 0;
   for (int i = 0; i < 20000; ++i) {
     const double s = std::ldexp(1.0, scale(random));
-    Eigen::Vector3d o(small(random), small(random), small(random)), v(small(random), small(random), small(random));
+    const auto coordinate = [&] { return static_cast<double>(small(random)); };
+    Eigen::Vector3d o = drawn_zyx(coordinate), v = drawn_zyx(coordinate);
     if (v.isZero(0)) v.x() = 1;
     o *= s;
     v *= s;
@@ -210,8 +225,8 @@ TEST_CASE("BVH, the SIMD slab test equals the portable one on random boxes", "[s
   for (int i = 0; i < 20000; ++i) {
     std::vector<Bounds> boxes;
     for (int k = 0; k < detail::k_bvh_width; ++k) {
-      const Eigen::Vector3d c(20 * unit(random), 20 * unit(random), 20 * unit(random));
-      const Eigen::Vector3d h = 10 * Eigen::Vector3d(unit(random), unit(random), unit(random)).cwiseAbs();
+      const Eigen::Vector3d c = drawn_zyx([&] { return 20 * unit(random); });
+      const Eigen::Vector3d h = 10 * drawn_zyx([&] { return unit(random); }).cwiseAbs();
       boxes.push_back({c - h, c + h});
     }
     Ray ray = random_ray(random);

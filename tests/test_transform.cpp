@@ -62,7 +62,10 @@ TEST_CASE("Transform, scale times its inverse is within one ulp of the identity"
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> exponent(-30, 30);
   for (int i = 0; i < 1000; ++i) {
-    const Eigen::Vector3d s(std::exp(exponent(rng)), -std::exp(exponent(rng)), std::exp(exponent(rng)));
+    // Drawn z, y, x, one statement each (a constructor's arguments are evaluated in an
+    // unspecified order; this is GCC's).
+    const double z = std::exp(exponent(rng)), y = std::exp(exponent(rng)), x = std::exp(exponent(rng));
+    const Eigen::Vector3d s(x, -y, z);
     const Transform t = Transform::scale(s);
     CAPTURE(s.transpose());
     REQUIRE(max_abs_error(t.world_from_object() * t.object_from_world(), Matrix::Identity()) <=

@@ -31,10 +31,11 @@ constexpr TransformKind k_kinds[] = {TransformKind::identity, TransformKind::tra
 /// A transform of exactly the given kind, with the benign family's parameter ranges.
 Transform transform_of_kind(TransformKind kind, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> unit(-1, 1), angle(-3.14159, 3.14159), log_scale(std::log(0.1), std::log(10.0));
-  const Transform move = Transform::translate(10 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)));
-  const Transform turn = Transform::rotate_z(angle(rng)) * Transform::rotate_y(angle(rng)) * Transform::rotate_x(angle(rng));
+  const Transform move = Transform::translate(10 * drawn_vector([&] { return unit(rng); }));
+  const double about_x = angle(rng), about_y = angle(rng), about_z = angle(rng);
+  const Transform turn = Transform::rotate_z(about_z) * Transform::rotate_y(about_y) * Transform::rotate_x(about_x);
   const double s = std::exp(log_scale(rng));
-  const Eigen::Vector3d scales(std::exp(log_scale(rng)), std::exp(log_scale(rng)), std::exp(log_scale(rng)));
+  const Eigen::Vector3d scales = drawn_vector([&] { return std::exp(log_scale(rng)); });
   switch (kind) {
     case TransformKind::identity: return Transform();
     case TransformKind::translation: return move;
@@ -421,9 +422,13 @@ BenchScene bench_scene(const std::string& name, bool mixed, std::size_t count, s
   const Mesh mesh = octahedron();
   for (std::size_t i = 0; i < count; ++i) {
     const auto scale = [&] { return std::pow(10.0, 0.3 * unit(rng)); };
-    const Transform m = Transform::translate({100 * unit(rng), 100 * unit(rng), 100 * unit(rng)}) *
-                        Transform::rotate_z_degrees(angle(rng)) * Transform::rotate_y_degrees(angle(rng)) *
-                        Transform::rotate_x_degrees(angle(rng)) * Transform::scale({scale(), scale(), scale()});
+    // Drawn in reverse: the scales (x first), the angles about x, y and z, then the centre.
+    const Eigen::Vector3d scales{scale(), scale(), scale()};
+    const double about_x = angle(rng), about_y = angle(rng), about_z = angle(rng);
+    const Eigen::Vector3d centre{100 * unit(rng), 100 * unit(rng), 100 * unit(rng)};
+    const Transform m = Transform::translate(centre) * Transform::rotate_z_degrees(about_z) *
+                        Transform::rotate_y_degrees(about_y) * Transform::rotate_x_degrees(about_x) *
+                        Transform::scale(scales);
     AnyShape shape = Sphere{};
     if (mixed) {
       switch (i % 6) {
@@ -438,10 +443,10 @@ BenchScene bench_scene(const std::string& name, bool mixed, std::size_t count, s
     s.objects.emplace_back(std::move(shape), m);
   }
   for (std::size_t i = 0; i < rays; ++i) {
-    Eigen::Vector3d from(unit(rng), unit(rng), unit(rng));
+    Eigen::Vector3d from = drawn_vector([&] { return unit(rng); });
     if (from.isZero(0)) from = Eigen::Vector3d::UnitX();
     const Eigen::Vector3d origin = 300 * from.normalized();
-    const Eigen::Vector3d target(100 * unit(rng), 100 * unit(rng), 100 * unit(rng));
+    const Eigen::Vector3d target = drawn_vector([&] { return 100 * unit(rng); });
     s.rays.push_back(Ray{origin, target - origin});
   }
   return s;

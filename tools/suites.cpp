@@ -26,12 +26,19 @@ Eigen::Vector3d unit_vector(Rng& rng) {
   return v.normalized();
 }
 
+/// A unit vector through (x, y, z + 2), x, y and z uniform in (−1, 1): the upper half-space's
+/// directions, leaning toward +z.
+Eigen::Vector3d upper_direction(Rng& rng) {
+  const Eigen::Vector3d p = drawn_vector([&] { return uniform(rng, -1, 1); });
+  return Eigen::Vector3d(p.x(), p.y(), p.z() + 2).normalized();
+}
+
 }  // namespace
 
 /// By rejection from the cube [-0.9, 0.9]³.
 Eigen::Vector3d interior_point(const std::string& shape, Rng& rng) {
   for (;;) {
-    Eigen::Vector3d p(uniform(rng, -0.9, 0.9), uniform(rng, -0.9, 0.9), uniform(rng, -0.9, 0.9));
+    Eigen::Vector3d p = drawn_vector([&] { return uniform(rng, -0.9, 0.9); });
     const double r = std::hypot(p.x(), p.y());
     if (shape == "plane" || shape == "disk") {
       p.z() = 0;
@@ -56,14 +63,17 @@ Eigen::Vector3d interior_point(const std::string& shape, Rng& rng) {
 
 ObjectRay benign_object_ray(const std::string& shape, bool hit, Rng& rng) {
   if (hit) {
-    const Eigen::Vector3d origin = uniform(rng, 3, 30) * unit_vector(rng);
+    const Eigen::Vector3d toward = unit_vector(rng);
+    const Eigen::Vector3d origin = uniform(rng, 3, 30) * toward;
     return {origin, interior_point(shape, rng) - origin};
   }
   if (shape == "plane") {  // from above or below, pointing away by at least 0.1 rad
     const double side = uniform(rng, 0, 1) < 0.5 ? -1 : 1;
     Eigen::Vector3d d = unit_vector(rng);
     d.z() = side * std::max(std::abs(d.z()), 0.1);
-    return {Eigen::Vector3d(uniform(rng, -3, 3), uniform(rng, -3, 3), side * uniform(rng, 0.5, 3)), d};
+    const double height = side * uniform(rng, 0.5, 3);
+    const double y = uniform(rng, -3, 3);
+    return {Eigen::Vector3d(uniform(rng, -3, 3), y, height), d};
   }
   // The closest point of the line to the centre: 1.9 to 3 away, perpendicular to d.
   const Eigen::Vector3d d = unit_vector(rng);
@@ -79,16 +89,24 @@ Eigen::Vector3d boundary_point(const std::string& shape, std::mt19937_64& rng) {
   const Eigen::Vector3d rim(std::cos(angle), std::sin(angle), 0);
   const double sign = unit(rng) < 0 ? -1 : 1;
   if (shape == "box") {
-    Eigen::Vector3d p(sign, unit(rng) < 0 ? -1 : 1, unit(rng));  // an edge, or a corner
+    const double z = unit(rng);
+    Eigen::Vector3d p(sign, unit(rng) < 0 ? -1 : 1, z);  // an edge, or a corner
     if (pick(rng) == 0) p.z() = sign;
     std::swap(p[pick(rng)], p[2]);
     return p;
   }
-  if (shape == "cylinder") return pick(rng) == 0 ? Eigen::Vector3d(0.5 * unit(rng), 0.5 * unit(rng), sign) : Eigen::Vector3d(rim.x(), rim.y(), sign);
+  // A point of a cap's inner half-square, y drawn before x.
+  const auto inner = [&] {
+    const double y = 0.5 * unit(rng);
+    return Eigen::Vector3d(0.5 * unit(rng), y, sign);
+  };
+  if (shape == "cylinder") return pick(rng) == 0 ? inner() : Eigen::Vector3d(rim.x(), rim.y(), sign);
   if (shape == "cone") {
     const int which = pick(rng);
     if (which == 0) return {0, 0, 1};
-    return which == 1 ? Eigen::Vector3d(rim.x(), rim.y(), -1) : Eigen::Vector3d(0.5 * unit(rng), 0.5 * unit(rng), -1);
+    if (which == 1) return {rim.x(), rim.y(), -1};
+    const Eigen::Vector3d p = inner();
+    return {p.x(), p.y(), -1};
   }
   if (shape == "disk") return rim;
   if (shape == "mesh") {  // a point of an octahedron edge, or a vertex when s = 1
@@ -99,14 +117,14 @@ Eigen::Vector3d boundary_point(const std::string& shape, std::mt19937_64& rng) {
     p[j] = (unit(rng) < 0 ? -1 : 1) * (1 - s);
     return p;
   }
-  if (shape == "sphere") return Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 2).normalized();
+  if (shape == "sphere") return upper_direction(rng);
   return {unit(rng), unit(rng), 0};  // plane
 }
 
 ObjectRay boundary_object_ray(const std::string& shape, Rng& rng) {
   std::uniform_real_distribution<double> unit(-1, 1);
   const Eigen::Vector3d target = boundary_point(shape, rng);
-  const Eigen::Vector3d origin = 5 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 2).normalized();
+  const Eigen::Vector3d origin = 5 * upper_direction(rng);
   return {origin, target - origin};
 }
 
@@ -115,14 +133,15 @@ ObjectRay grazing_object_ray(const std::string& shape, Rng& rng) {
   std::uniform_real_distribution<double> unit(-1, 1);
   Eigen::Vector3d p, n;
   if (shape == "sphere") {
-    p = n = Eigen::Vector3d(unit(rng), unit(rng), unit(rng) + 2).normalized();
+    p = n = upper_direction(rng);
   } else {
     const double angle = 3.141592653589793 * unit(rng);
     n = {std::cos(angle), std::sin(angle), 0};
     p = n + Eigen::Vector3d(0, 0, 0.9 * unit(rng));
   }
   const Eigen::Vector3d d = n.unitOrthogonal();
-  const double offset = (unit(rng) < 0 ? -1 : 1) * std::pow(10.0, -std::uniform_int_distribution<int>(1, 17)(rng));
+  const double side = unit(rng) < 0 ? -1 : 1;
+  const double offset = side * std::pow(10.0, -std::uniform_int_distribution<int>(1, 17)(rng));
   return {p + offset * n - 5 * d, d};
 }
 
@@ -136,24 +155,29 @@ namespace {
 ObjectRay axis_object_ray(const std::string& shape, bool hit, Rng& rng) {
   const auto sign = [&] { return uniform(rng, 0, 1) < 0.5 ? -1.0 : 1.0; };
   const auto zero = [&] { return uniform(rng, 0, 1) < 0.5 ? 0.0 : -0.0; };
-  Eigen::Vector3d d(zero(), zero(), zero());
+  Eigen::Vector3d d = drawn_vector(zero);
   const int along = std::uniform_int_distribution<int>(0, 2)(rng);
   const bool flat = shape == "plane" || shape == "disk";
   // Hits on the plane or disk need a z component; misses of the plane must have none.
   const int main_axis = flat ? (hit ? 2 : along % 2) : along;
-  d[main_axis] = sign() * std::uniform_int_distribution<int>(1, 4)(rng);
+  const auto component = [&] {  // the sign drawn before the magnitude
+    const double s = sign();
+    return s * std::uniform_int_distribution<int>(1, 4)(rng);
+  };
+  d[main_axis] = component();
   const int second = (main_axis + 1 + std::uniform_int_distribution<int>(0, 1)(rng)) % 3;
-  if (uniform(rng, 0, 1) < 0.5 && !(flat && !hit && second == 2)) d[second] = sign() * std::uniform_int_distribution<int>(1, 4)(rng);
+  if (uniform(rng, 0, 1) < 0.5 && !(flat && !hit && second == 2)) d[second] = component();
   const auto grid = [](const Eigen::Vector3d& x) { return Eigen::Vector3d((x * 64).array().round() / 64); };
   if (hit) {
     const Eigen::Vector3d target = grid(interior_point(shape, rng));
     return {target - std::uniform_int_distribution<int>(3, 30)(rng) * d, d};
   }
-  Eigen::Vector3d origin = grid(Eigen::Vector3d(uniform(rng, -3, 3), uniform(rng, -3, 3), uniform(rng, -3, 3)));
+  Eigen::Vector3d origin = grid(drawn_vector([&] { return uniform(rng, -3, 3); }));
   int zeroed = 0;
   while (d[zeroed] != 0) ++zeroed;  // a line with the coordinate x_zeroed constant
   if (flat) zeroed = 2;
-  origin[zeroed] = sign() * (2 + std::uniform_int_distribution<int>(0, 64)(rng) / 64.0);
+  const double side = sign();
+  origin[zeroed] = side * (2 + std::uniform_int_distribution<int>(0, 64)(rng) / 64.0);
   return {origin, d};
 }
 
@@ -167,9 +191,9 @@ nlohmann::json seed_order_steps(const Eigen::Vector3d& scale, const Eigen::Vecto
 /// family has two sides (hit and miss, t_min = 0 and t_min > 0).
 nlohmann::ordered_json family_case(const std::string& family, const std::string& shape, std::size_t i, Rng& rng) {
   const auto log_uniform = [&](double lo, double hi) { return std::exp(uniform(rng, std::log(lo), std::log(hi))); };
-  Eigen::Vector3d scale(log_uniform(0.1, 10), log_uniform(0.1, 10), log_uniform(0.1, 10));
-  Eigen::Vector3d degrees(uniform(rng, -180, 180), uniform(rng, -180, 180), uniform(rng, -180, 180));
-  Eigen::Vector3d centre(uniform(rng, -10, 10), uniform(rng, -10, 10), uniform(rng, -10, 10));
+  Eigen::Vector3d scale = drawn_vector([&] { return log_uniform(0.1, 10); });
+  Eigen::Vector3d degrees = drawn_vector([&] { return uniform(rng, -180, 180); });
+  Eigen::Vector3d centre = drawn_vector([&] { return uniform(rng, -10, 10); });
   double t_min = 0;
   ObjectRay r;
   if (family == "benign") {
@@ -193,7 +217,9 @@ nlohmann::ordered_json family_case(const std::string& family, const std::string&
   } else if (family == "surface") {
     // From a point of the surface (rounded into world space, so on it only to rounding), in
     // any direction; t_min = 0 or a small positive t_min that should skip the start point.
-    r = {boundary_point(shape, rng), Eigen::Vector3d(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1) + 1e-3)};
+    const Eigen::Vector3d start = boundary_point(shape, rng);
+    const Eigen::Vector3d direction = drawn_vector([&] { return uniform(rng, -1, 1); });
+    r = {start, direction + Eigen::Vector3d(0, 0, 1e-3)};
     t_min = i % 2 == 0 ? 0.0 : 1e-6;
   } else if (family == "axis") {
     // Quarter turns, power-of-two scales, dyadic centres; directions with +0 and −0 components.

@@ -18,6 +18,20 @@ std::vector<std::string> suite_names();
 /// mesh of the built-in suites.
 Mesh octahedron();
 
+/// Three draws made in a fixed order, z then y then x, returned as (x, y, z). The suites', the
+/// bench's and the tests' random vectors are drawn through this (or by statements of their
+/// own) rather than as the three arguments of one constructor, whose evaluation order C++
+/// leaves unspecified: GCC evaluated them right to left and Clang left to right, so the cases
+/// differed between compilers. The order kept is GCC's, in which the suites and runs quoted in
+/// docs/ were made.
+template <class Draw>
+Eigen::Vector3d drawn_vector(Draw&& draw) {
+  const double z = draw();
+  const double y = draw();
+  const double x = draw();
+  return {x, y, z};
+}
+
 /// A ray in object space (not normalised).
 struct ObjectRay {
   Eigen::Vector3d origin, direction;
@@ -47,10 +61,9 @@ ObjectRay boundary_object_ray(const std::string& shape, std::mt19937_64& rng);
 ObjectRay grazing_object_ray(const std::string& shape, std::mt19937_64& rng);
 
 /// `count` cases of a suite family for one shape (a name from shape_names()) or for "all"
-/// (shapes in turn), deterministic in `seed` for a given compiler, as JSON case objects. Not
-/// across compilers: several draws are arguments of one call (Eigen::Vector3d(draw(), draw(),
-/// draw())), whose order C++ leaves unspecified, and GCC and Clang differ (a Clang build's
-/// scales come out reversed). The suites quoted in docs/ are a GCC build's.
+/// (shapes in turn), deterministic in `seed`, as JSON case objects: the same bytes from a GCC
+/// and a Clang build (every draw sequenced, drawn_vector), given the same standard library
+/// (its distributions are not specified bit for bit by C++).
 /// benign: M = Tr·Rz·Ry·Rx·Sc with log-uniform scales in [0.1, 10], angles uniform in
 /// (−180°, 180°), centres within 10 of the origin. Even cases hit by construction: from 3 to 30
 /// object radii away in object space, aimed at a point at least 0.1 deep inside the solid (on
