@@ -217,7 +217,7 @@ volatile double g_sink = 0;  // keeps every timed loop's answers alive
 /// drifts of a shared machine fall on all tasks alike; each timed pass right after an untimed
 /// one of the same task) and returns the median ns per ray.
 std::vector<double> time_tasks(const std::vector<std::pair<std::size_t, Task>>& all, std::size_t rays, double seconds,
-                               std::size_t& rounds, std::mt19937_64& rng) {
+                               std::size_t& rounds, std::mt19937_64& shuffle_rng) {
   const auto once = [&](const Task& t) {
     // One untimed pass first: the previous task's branches and data must not be billed to
     // this one (the certified loop, run just before, slowed the fast box twofold otherwise).
@@ -234,7 +234,7 @@ std::vector<double> time_tasks(const std::vector<std::pair<std::size_t, Task>>& 
   std::vector<std::size_t> order(all.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   for (std::size_t r = 0; r < rounds; ++r) {
-    std::shuffle(order.begin(), order.end(), rng);
+    std::shuffle(order.begin(), order.end(), shuffle_rng);
     for (const std::size_t k : order) samples[k].push_back(once(all[k].second));
   }
   std::vector<double> medians;
@@ -245,16 +245,17 @@ std::vector<double> time_tasks(const std::vector<std::pair<std::size_t, Task>>& 
 /// Times `all` (result k's loop is all[k]) and writes each median and the round count into
 /// its result.
 void time_results(std::vector<Result>& results, const std::vector<std::pair<std::size_t, Task>>& all,
-                  const BenchOptions& options, std::mt19937_64& rng) {
+                  const BenchOptions& options, std::mt19937_64& shuffle_rng) {
   std::size_t rounds = 0;
-  const std::vector<double> medians = time_tasks(all, options.rays, options.seconds, rounds, rng);
+  const std::vector<double> medians = time_tasks(all, options.rays, options.seconds, rounds, shuffle_rng);
   for (std::size_t k = 0; k < results.size(); ++k) {
     results[k].ns_per_ray = medians[k];
     results[k].rounds = rounds;
   }
 }
 
-std::vector<Result> bench_primitive(const std::string& primitive, const BenchOptions& options, std::mt19937_64& rng) {
+std::vector<Result> bench_primitive(const std::string& primitive, const BenchOptions& options, std::mt19937_64& rng,
+                                    std::mt19937_64& shuffle_rng) {
   std::vector<std::vector<Case>> groups;
   std::vector<const Case*> all_cases;
   for (const TransformKind kind : k_kinds) groups.push_back(bench_cases(primitive, kind, options.rays, rng));
@@ -403,7 +404,7 @@ std::vector<Result> bench_primitive(const std::string& primitive, const BenchOpt
       }
     }
   }
-  time_results(results, all, options, rng);
+  time_results(results, all, options, shuffle_rng);
   return results;
 }
 
@@ -452,7 +453,7 @@ BenchScene bench_scene(const std::string& name, bool mixed, std::size_t count, s
   return s;
 }
 
-std::vector<Result> bench_scenes(const BenchOptions& options, std::mt19937_64& rng) {
+std::vector<Result> bench_scenes(const BenchOptions& options, std::mt19937_64& rng, std::mt19937_64& shuffle_rng) {
   std::vector<BenchScene> scenes;
   scenes.push_back(bench_scene("spheres-10000", false, 10000, options.rays, rng));
   scenes.push_back(bench_scene("mixed-10000", true, 10000, options.rays, rng));
@@ -528,7 +529,7 @@ std::vector<Result> bench_scenes(const BenchOptions& options, std::mt19937_64& r
     }
 #endif
   }
-  time_results(results, all, options, rng);
+  time_results(results, all, options, shuffle_rng);
   return results;
 }
 
@@ -583,13 +584,16 @@ void run_bench(const BenchOptions& options, std::ostream& out) {
     }
     primitives = {options.primitive};
   }
-  std::mt19937_64 rng(options.seed);
+  // The cases' draws and the rounds' orders from two generators: the number of rounds depends
+  // on the machine's speed, so with one generator every primitive after the first got other
+  // rays in every run.
+  std::mt19937_64 rng(options.seed), shuffle_rng(options.seed + 1);
   std::vector<Result> results;
   for (const std::string& p : primitives) {
-    for (Result& r : bench_primitive(p, options, rng)) results.push_back(std::move(r));
+    for (Result& r : bench_primitive(p, options, rng, shuffle_rng)) results.push_back(std::move(r));
   }
   if (scenes) {
-    for (Result& r : bench_scenes(options, rng)) results.push_back(std::move(r));
+    for (Result& r : bench_scenes(options, rng, shuffle_rng)) results.push_back(std::move(r));
   }
   if (options.json) {
     nlohmann::ordered_json json;
