@@ -158,6 +158,47 @@ bool identical(const std::optional<Hit>& a, const std::optional<Hit>& b) {
 
 }  // namespace
 
+TEST_CASE("Accurate, spheres under rigid and similarity transforms: t from the world-space quadric, correctly rounded",
+          "[accurate][reference]") {
+  // detail::world_sphere_hit: F(w) = |w|² + wᵀHw − r with r = (A·Aᵀ)₀₀ and H = −E + E² from
+  // E = A·Aᵀ/r − I, w = (o − c) + t·d as pairs, |w|² by Dot2, and Newton's steps from the
+  // fast t. Each step's correction is a few ulps of t carrying a relative error of a few u,
+  // and F's own error is about u² of |w|², so t is rounded once from within about 2^-40 ulp of
+  // the exact t: correctly rounded unless the exact t lies that near a midpoint, which random
+  // rays do not meet. The benign family's object-space rays, placed by a rigid transform and
+  // by similarities of scale 2.5, −3 (a reflection: the normal must still point out), 10⁻⁷ and
+  // 10¹⁴⁰ (r = 10²⁸⁰ is beyond the quadric's range, 2^900: the object-space path decides).
+  // Prepared and unprepared instances must agree bit for bit. Dropping the H term, or the
+  // first-order terms of w's lo parts, fails the correctly rounded check.
+  const cases::Evaluator accurate = cases::evaluator("accurate");
+  const Transform rigid = Transform::translate({3.25, -7.5, 1e3 / 3}) * Transform::rotate_z(0.7) *
+                          Transform::rotate_y(-2.1) * Transform::rotate_x(1.3);
+  const double scales[] = {1, 2.5, -3, 1e-7, 1e140};
+  for (const double scale : scales) {
+    const Transform m = scale == 1 ? rigid : rigid * Transform::scale({scale, scale, scale});
+    CAPTURE(scale, to_string(m.kind()));
+    REQUIRE(m.kind() == (scale == 1 ? TransformKind::rigid : TransformKind::similarity));
+    REQUIRE(detail::world_sphere(m).usable == (scale != 1e140));
+    const Instance<Sphere> instance{Sphere{}, m};
+    const AccurateInstance<Sphere> prepared = prepare_accurate(instance);
+    long hits = 0;
+    for (const cases::Case& benign : cases::suite_cases("benign", "sphere", 400, 20261220)) {
+      const Ray object_ray = to_object_space(benign.transform, benign.ray);
+      const Eigen::Matrix4d& f = m.world_from_object();
+      const Ray world{f.topLeftCorner<3, 3>() * object_ray.origin + f.topRightCorner<3, 1>(),
+                      f.topLeftCorner<3, 3>() * object_ray.direction};
+      const cases::Case c{benign.id, benign.shape, m, world};
+      CAPTURE(c.id.dump(), c.ray.origin.transpose(), c.ray.direction.transpose());
+      const auto [hit, exact_t] = require_faithful(accurate, c);
+      REQUIRE(identical(intersect_accurate(prepared, world), intersect_accurate(instance, world)));
+      if (!hit) continue;
+      ++hits;
+      if (scale != 1e140) REQUIRE(hit->t == exact_t);
+    }
+    CHECK(hits >= 150);  // coverage only: half the benign rays hit
+  }
+}
+
 TEST_CASE("Accurate, prepared instances answer as unprepared ones, bit for bit", "[accurate]") {
   // prepare_accurate forms the face planes once; an unprepared instance forms the hit face's
   // plane by the same function on every face hit. Every family, the ill-conditioned ones

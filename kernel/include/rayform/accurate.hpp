@@ -653,6 +653,129 @@ RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const FacePl
   return crossing;
 }
 
+/// The unit sphere under M = (A, c) with A orthogonal times a uniform scale (rigid and
+/// similarity transforms) as a world-space quadric, so that its hits need no object point and
+/// no inverse. The sphere is |A⁻¹w|² = 1 for w = x − c, i.e. wᵀG⁻¹w = 1 with G = A·Aᵀ. With
+/// r = G₀₀ and E = G/r − I (about u: A's rows are orthogonal and equally long up to their
+/// roundings), G⁻¹ = (I + E)⁻¹/r = (I + H)/r with H = −E + E² + O(|E|³), so the surface is
+/// F(w) = |w|² + wᵀHw − r = 0, ∇F = 2(I + H)·w. Along a line F is r times the object-space
+/// function |y|² − 1 in exact arithmetic, so Newton's steps are the object-space ones and
+/// refined_hit's thresholds hold as they are. Formed from A alone:
+/// - G's entries by Dot2 (TwoProd, TwoSum), pairs within about u² of them; r = G₀₀ as a pair;
+/// - E_ij = (G_ij − r·δ_ij)/r_hi in doubles: about u in size, so their errors are about u²;
+/// - H = −E + E·E (the truncation, |E|³, is below 2^-120 under the check |E_ij| ≤ 2^-40).
+/// `usable` is false where that check fails (a matrix that `from_matrix` classified within
+/// its 16u tolerance is far inside it) or r is outside [2^-900, 2^900], so that no square of
+/// a point within 1024 radii, nor its TwoProd's error, overflows or underflows; the
+/// object-space path then decides.
+struct WorldSphere {
+  DoubleDouble r;
+  double h00 = 0, h11 = 0, h22 = 0, h01 = 0, h02 = 0, h12 = 0;
+  bool usable = false;
+};
+inline WorldSphere world_sphere(const Transform& m) {
+  WorldSphere s;
+  if (m.kind() != TransformKind::rigid && m.kind() != TransformKind::similarity) return s;
+  const Eigen::Matrix4d& f = m.world_from_object();
+  const auto gram = [&f](int i, int j) {  // (A·Aᵀ)_ij = Σ_k a_ik·a_jk by Dot2
+    const DoubleDouble p0 = two_product(f(i, 0), f(j, 0)), p1 = two_product(f(i, 1), f(j, 1)),
+                       p2 = two_product(f(i, 2), f(j, 2));
+    const DoubleDouble first = two_sum(p0.hi, p1.hi), sum = two_sum(first.hi, p2.hi);
+    return two_sum(sum.hi, (first.lo + sum.lo) + ((p0.lo + p1.lo) + p2.lo));
+  };
+  s.r = gram(0, 0);
+  if (!(s.r.hi >= 0x1p-900 && s.r.hi <= 0x1p900)) return s;
+  const auto diagonal = [&](int i) {  // (G_ii − r)/r_hi
+    const DoubleDouble g = gram(i, i);
+    const DoubleDouble d = two_sum(g.hi, -s.r.hi);
+    return (d.hi + (d.lo + (g.lo - s.r.lo))) / s.r.hi;
+  };
+  const auto off = [&](int i, int j) {
+    const DoubleDouble g = gram(i, j);
+    return (g.hi + g.lo) / s.r.hi;
+  };
+  Eigen::Matrix3d e;
+  e(0, 0) = 0;
+  e(1, 1) = diagonal(1);
+  e(2, 2) = diagonal(2);
+  e(0, 1) = e(1, 0) = off(0, 1);
+  e(0, 2) = e(2, 0) = off(0, 2);
+  e(1, 2) = e(2, 1) = off(1, 2);
+  if (!(e.cwiseAbs().maxCoeff() <= 0x1p-40)) return s;
+  const Eigen::Matrix3d h = e * e - e;
+  s.h00 = h(0, 0);
+  s.h11 = h(1, 1);
+  s.h22 = h(2, 2);
+  s.h01 = h(0, 1);
+  s.h02 = h(0, 2);
+  s.h12 = h(1, 2);
+  s.usable = true;
+  return s;
+}
+
+/// A fast hit `found` on a sphere under a rigid or similarity transform, refined on the
+/// world-space quadric of `sphere` (world_sphere): w = (o − c) + t₀·d as a pair (o − c
+/// exactly, by TwoSum; t₀·d by TwoProd), F(w) = |w|² − r by Dot2 (the squares by TwoProd,
+/// their hi parts and −r summed pairwise by TwoSum, the errors gathered), plus wᵀHw in doubles (H is about u, so its rounding is about u²
+/// of |w|²), and Newton's steps along d exactly as refined_hit takes them, with its
+/// thresholds. w is not renormalised: its lo part is within about u·(|o − c| + |t₀·d|), at most
+/// about 2^11·u of the radius within k_recentring_distance, so the dropped lo² is below 2^-80
+/// of |w|², where t needs about u. The normal is ∇F = 2(I + H)·w at the refined point,
+/// normalised (the exact world gradient to about u², whatever the signs of A's scale); the
+/// object point is A⁻¹·w by the kernel's inverse. The error of that inverse reaches neither t
+/// nor the normal. Against the object-space path (object_point_pair, then refined_hit) this
+/// drops the residual against A and the inverse transpose of the normal (rayform bench: see
+/// docs/performance.md).
+template <class Shape>
+RAYFORM_INLINE std::optional<Hit> world_sphere_hit(const Instance<Shape>& instance, const WorldSphere& sphere,
+                                                   const Ray& ray, const PartHit& found) {
+  const Transform& m = instance.world_from_object;
+  const Eigen::Matrix4d& f = m.world_from_object();
+  const Eigen::Vector3d& d = ray.direction;
+  const double s0 = found.hit.t;
+  Vector3Pair w = add_scaled(two_sum(ray.origin, Eigen::Vector3d(-f(0, 3), -f(1, 3), -f(2, 3))), s0, d);
+  const auto h_times = [&sphere](const Eigen::Vector3d& x) RAYFORM_INLINE_LAMBDA {
+    return Eigen::Vector3d(sphere.h00 * x[0] + sphere.h01 * x[1] + sphere.h02 * x[2],
+                           sphere.h01 * x[0] + sphere.h11 * x[1] + sphere.h12 * x[2],
+                           sphere.h02 * x[0] + sphere.h12 * x[1] + sphere.h22 * x[2]);
+  };
+  const auto newton_step = [&]() RAYFORM_INLINE_LAMBDA {
+    const Eigen::Vector3d hw = h_times(w.hi);
+    const Eigen::Vector3d g(w.hi[0] + hw[0], w.hi[1] + hw[1], w.hi[2] + hw[2]);
+    const double reciprocal = 1 / (2 * dot3(g, d));
+    // The squares' hi parts and −r summed pairwise by TwoSum (two deep, not three), every
+    // error and the first-order terms in w.lo gathered.
+    const DoubleDouble xx = two_product(w.hi[0], w.hi[0]), yy = two_product(w.hi[1], w.hi[1]),
+                       zz = two_product(w.hi[2], w.hi[2]);
+    const DoubleDouble first = two_sum(xx.hi, yy.hi), rest = two_sum(zz.hi, -sphere.r.hi);
+    const DoubleDouble sum = two_sum(first.hi, rest.hi);
+    const double error = ((first.lo + rest.lo) + ((xx.lo + yy.lo) + (zz.lo - sphere.r.lo))) +
+                         (2 * ((w.hi[0] * w.lo[0] + w.hi[1] * w.lo[1]) + w.hi[2] * w.lo[2]) + dot3(w.hi, hw));
+    const double delta = (sum.hi + (sum.lo + error)) * reciprocal;
+    return std::isfinite(delta) ? delta : 0.0;  // a tangent line: keep s
+  };
+  double delta = newton_step();
+  double correction = delta;
+  if (std::abs(delta) > 0x1p-32 * std::abs(s0)) {  // refined_hit's second step and its test
+    const double first = delta;
+    w = add_scaled(w, -delta, d);
+    delta = newton_step();
+    if (delta * first < 0 && std::abs(delta) > 0.45 * std::abs(first)) return fast_answer(instance, ray);
+    correction += delta;
+  }
+  const double t = s0 - correction;
+  if (!in_interval(ray, t)) return fast_answer(instance, ray);
+  Eigen::Vector3d offset;
+  for (int i = 0; i < 3; ++i) offset[i] = (w.hi[i] - delta * d[i]) + w.lo[i];
+  const Eigen::Vector3d hw = h_times(offset);
+  const Eigen::Matrix4d& x = m.object_from_world();
+  Eigen::Vector3d object_point;
+  for (int i = 0; i < 3; ++i) object_point[i] = (x(i, 0) * offset[0] + x(i, 1) * offset[1]) + x(i, 2) * offset[2];
+  const Eigen::Vector3d normal =
+      unit_vector({offset[0] + hw[0], offset[1] + hw[1], offset[2] + hw[2]});
+  return Hit{t, at(ray, t), normal, object_point};
+}
+
 /// The face planes of an unprepared instance: each formed on a face hit, in face_hit_in_world.
 struct UnpreparedFaces {};
 
@@ -701,11 +824,28 @@ template <class Shape, class Faces>
   return Hit{crossing->t, at(ray, crossing->t), crossing->normal, object_point};
 }
 
-/// intersect_accurate, with the instance's face planes prepared or (null) not. One function
-/// for both: with one for each, GCC stopped inlining the disk's intersect into the prepared
-/// one, and its identity query took 18.9 ns against 15.8 (rayform bench, interleaved).
+/// What prepare_accurate forms once per instance: its shape's face planes (face_planes) and,
+/// for the sphere, its world-space quadric (world_sphere; an empty struct for other shapes).
+struct NoWorldSphere {};
 template <class Shape>
-std::optional<Hit> accurate_query(const Instance<Shape>& instance, const FacePlanes<Shape>* planes, const Ray& ray) {
+struct PreparedParts {
+  FacePlanes<Shape> faces;
+  std::conditional_t<std::is_same_v<Shape, Sphere>, WorldSphere, NoWorldSphere> sphere;
+};
+template <class Shape>
+PreparedParts<Shape> prepared_parts(const Transform& m) {
+  PreparedParts<Shape> parts;
+  parts.faces = face_planes<Shape>(m);
+  if constexpr (std::is_same_v<Shape, Sphere>) parts.sphere = world_sphere(m);
+  return parts;
+}
+
+/// intersect_accurate, with the instance's parts prepared or (null) not. One function for
+/// both: with one for each, GCC stopped inlining the disk's intersect into the prepared one,
+/// and its identity query took 18.9 ns against 15.8 (rayform bench, interleaved).
+template <class Shape>
+std::optional<Hit> accurate_query(const Instance<Shape>& instance, const PreparedParts<Shape>* prepared,
+                                  const Ray& ray) {
   const Transform& m = instance.world_from_object;
   const bool linear = m.kind() != TransformKind::identity && m.kind() != TransformKind::translation;
   const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
@@ -715,7 +855,7 @@ std::optional<Hit> accurate_query(const Instance<Shape>& instance, const FacePla
   const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, r);
   if (!found) return std::nullopt;
   if (found->kind == detail::PartKind::face && linear) {
-    return planes ? face_hit_in_world(instance, *planes, ray, r, *found)
+    return prepared ? face_hit_in_world(instance, prepared->faces, ray, r, *found)
                   : face_hit_in_world(instance, UnpreparedFaces{}, ray, r, *found);
   }
   if (found->kind == detail::PartKind::face) {
@@ -726,6 +866,12 @@ std::optional<Hit> accurate_query(const Instance<Shape>& instance, const FacePla
       return Hit{found->hit.t, at(ray, found->hit.t), found->hit.normal, found->hit.point};
     }
     return detail::face_hit_by_division(instance, ray, *found);
+  }
+  if constexpr (std::is_same_v<Shape, Sphere>) {
+    if (m.kind() == TransformKind::rigid || m.kind() == TransformKind::similarity) {
+      const WorldSphere sphere = prepared ? prepared->sphere : world_sphere(m);
+      if (sphere.usable) return world_sphere_hit(instance, sphere, ray, *found);
+    }
   }
   return detail::refined_hit(instance, ray, *found, detail::object_point_pair(m, ray, found->hit.t, r),
                              {r.direction, Eigen::Vector3d::Zero()}, {0, 0});
@@ -744,30 +890,33 @@ std::optional<Hit> accurate_query(const Instance<Shape>& instance, const FacePla
 /// kernel's object direction (whose relative error κ·u only scales the step, which is itself
 /// a few ulps of t). See detail::refined_hit. Hits on a face or cap (the plane, the disk,
 /// the box's faces, the caps of the cylinder and the cone) under rigid, similarity and affine
-/// transforms take t from the face's world-space plane instead (detail::world_face_crossing).
-/// Prepare once with `prepare_accurate` when a transform serves many rays: the face planes
-/// are then not formed on every face hit.
+/// transforms take t from the face's world-space plane instead (detail::world_face_crossing),
+/// and sphere hits under rigid and similarity transforms from the sphere's world-space
+/// quadric (detail::world_sphere_hit). Prepare once with `prepare_accurate` when a transform
+/// serves many rays: the face planes and the sphere's quadric are then not formed on every
+/// hit.
 template <class Shape>
 std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray& ray) {
-  return detail::accurate_query(instance, nullptr, ray);
+  return detail::accurate_query(instance, static_cast<const detail::PreparedParts<Shape>*>(nullptr), ray);
 }
 
 /// An instance prepared for accurate queries: the world-space planes of its shape's faces
-/// (detail::face_plane: a cross product of two of A's columns and det A, as pairs) formed
-/// once, here, rather than on every face hit. Its answers are those of the unprepared
+/// (detail::face_plane: a cross product of two of A's columns and det A, as pairs) and the
+/// sphere's world-space quadric under rigid and similarity transforms (detail::world_sphere)
+/// formed once, here, rather than on every hit. Its answers are those of the unprepared
 /// instance, bit for bit.
 template <class Shape>
 struct AccurateInstance {
   Instance<Shape> instance;
-  detail::FacePlanes<Shape> faces;
+  detail::PreparedParts<Shape> parts;
 };
 template <class Shape>
 AccurateInstance<Shape> prepare_accurate(const Instance<Shape>& instance) {
-  return {instance, detail::face_planes<Shape>(instance.world_from_object)};
+  return {instance, detail::prepared_parts<Shape>(instance.world_from_object)};
 }
 template <class Shape>
 std::optional<Hit> intersect_accurate(const AccurateInstance<Shape>& prepared, const Ray& ray) {
-  return detail::accurate_query(prepared.instance, &prepared.faces, ray);
+  return detail::accurate_query(prepared.instance, &prepared.parts, ray);
 }
 
 }  // namespace rayform
