@@ -664,10 +664,10 @@ RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const FacePl
 /// - G's entries by Dot2 (TwoProd, TwoSum), pairs within about u² of them; r = G₀₀ as a pair;
 /// - E_ij = (G_ij − r·δ_ij)/r_hi in doubles: about u in size, so their errors are about u²;
 /// - H = −E + E·E (the truncation, |E|³, is below 2^-120 under the check |E_ij| ≤ 2^-40).
-/// `usable` is false where that check fails (a matrix that `from_matrix` classified within
-/// its 16u tolerance is far inside it) or r is outside [2^-900, 2^900], so that no square of
-/// a point within 1024 radii, nor its TwoProd's error, overflows or underflows; the
-/// object-space path then decides.
+/// `usable` is false where that check fails (it should not for these kinds, which
+/// `from_matrix` grants only within 16u of orthogonality) or r is outside [2^-900, 2^900], so
+/// that no square of a point within 1024 radii, nor its TwoProd's error, overflows or
+/// underflows; the object-space path then decides.
 struct WorldSphere {
   DoubleDouble r;
   double h00 = 0, h11 = 0, h22 = 0, h01 = 0, h02 = 0, h12 = 0;
@@ -716,9 +716,9 @@ inline WorldSphere world_sphere(const Transform& m) {
 /// A fast hit `found` on a sphere under a rigid or similarity transform, refined on the
 /// world-space quadric of `sphere` (world_sphere): w = (o − c) + t₀·d as a pair (o − c
 /// exactly, by TwoSum; t₀·d by TwoProd), F(w) = |w|² − r by Dot2 (the squares by TwoProd,
-/// their hi parts and −r summed pairwise by TwoSum, the errors gathered), plus wᵀHw in doubles (H is about u, so its rounding is about u²
-/// of |w|²), and Newton's steps along d exactly as refined_hit takes them, with its
-/// thresholds. w is not renormalised: its lo part is within about u·(|o − c| + |t₀·d|), at most
+/// their hi parts and −r summed pairwise by TwoSum, the errors gathered), plus wᵀHw in
+/// doubles (H is about u, so its rounding is about u² of |w|²), and Newton's steps along d
+/// exactly as refined_hit takes them, with its thresholds. w is not renormalised: its lo part is within about u·(|o − c| + |t₀·d|), at most
 /// about 2^11·u of the radius within k_recentring_distance, so the dropped lo² is below 2^-80
 /// of |w|², where t needs about u. The normal is ∇F = 2(I + H)·w at the refined point,
 /// normalised (the exact world gradient to about u², whatever the signs of A's scale); the
