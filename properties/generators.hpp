@@ -60,9 +60,11 @@ inline BuiltTransform build(std::vector<Step> steps) {
   return {std::move(steps), m};
 }
 
-/// Per-axis scale factors: log-uniform in [10^-e, 10^e] each, or uniform (all equal).
+/// Per-axis scale factors: log-uniform in [10^-e, 10^e] each, uniform (all equal), or none
+/// (all 1, so that a seed-order transform is rigid).
 inline rc::Gen<Eigen::Vector3d> scales(double e) {
   return rc::gen::oneOf(
+      rc::gen::just(Eigen::Vector3d(1, 1, 1)),
       rc::gen::map(rc::gen::tuple(log_uniform(-e, e), log_uniform(-e, e), log_uniform(-e, e)),
                    [](const std::tuple<double, double, double>& s) {
                      return Eigen::Vector3d(std::get<0>(s), std::get<1>(s), std::get<2>(s));

@@ -114,7 +114,8 @@ TEST_CASE("Properties, certified decisions equal the reference's and its enclosu
 
 TEST_CASE("Properties, the accurate mode is faithful where the case is decided", "[properties][reference]") {
   // Transforms of every kind the accurate mode has its own path for: the seed order (rigid,
-  // similarity or affine: the refined object point, and the faces' world-space planes), a
+  // similarity or affine: the refined object point, the faces' world-space planes, and the
+  // sphere's world-space quadric under rigid and similarity transforms), a
   // translation alone and the identity (the pairs, and the faces' division with its
   // remainder). Each case also through a prepared instance, which must answer alike, bit for bit.
   const auto transforms = rc::gen::oneOf(
