@@ -28,6 +28,7 @@ endif()
 if(TARGET rayform_cases)
   rayform_add_test(test_cases test_cases.cpp)
   target_link_libraries(test_cases PRIVATE rayform_cases)
+  target_compile_definitions(test_cases PRIVATE RAYFORM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   # The tool's exit status contract: 0 all evaluated, 1 some refused, 2 usage error.
   add_test(NAME rayform_eval_exit_status
            COMMAND ${CMAKE_COMMAND} -DRAYFORM=$<TARGET_FILE:rayform> -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data

@@ -1,12 +1,15 @@
 // The eval contract: one answer per line in order, bad lines answered with errors, exact numbers.
 #include <catch2/catch.hpp>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include "bench.hpp"
 #include "cases.hpp"
+#include "suites.hpp"
 #include "variants.hpp"
 
 using namespace rayform;
@@ -34,6 +37,20 @@ EvalRun run_eval(const std::string& input) {
 }
 
 }  // namespace
+
+TEST_CASE("Generate, the suites are the same bytes in every build", "[generate]") {
+  // tests/data/suites_seed5.jsonl holds the first 7 cases (one per primitive) of every family at
+  // seed 5, as a GCC build wrote them before the generator's draws were sequenced (d1b5ad4):
+  // the cases the tables in docs/ come from. The test runs in the GCC build and in the Clang
+  // sanitizer build, so it fails if the draws' order changes or again depends on the compiler.
+  std::ifstream golden(RAYFORM_TEST_DATA "/suites_seed5.jsonl");
+  REQUIRE(golden.good());
+  std::ostringstream expected;
+  expected << golden.rdbuf();
+  std::ostringstream written;
+  for (const std::string& family : cases::suite_names()) cases::write_suite(written, family, "all", 7, 5);
+  REQUIRE(written.str() == expected.str());
+}
 
 TEST_CASE("Eval, the worked example answers with the kernel's doubles", "[eval]") {
   const auto run = run_eval(k_worked_example);

@@ -63,7 +63,7 @@ Eigen::Vector3d interior_point(const std::string& shape, Rng& rng) {
 
 ObjectRay benign_object_ray(const std::string& shape, bool hit, Rng& rng) {
   if (hit) {
-    const Eigen::Vector3d toward = unit_vector(rng);
+    const Eigen::Vector3d toward = unit_vector(rng);  // before the distance: GCC's order (drawn_vector)
     const Eigen::Vector3d origin = uniform(rng, 3, 30) * toward;
     return {origin, interior_point(shape, rng) - origin};
   }
@@ -71,7 +71,7 @@ ObjectRay benign_object_ray(const std::string& shape, bool hit, Rng& rng) {
     const double side = uniform(rng, 0, 1) < 0.5 ? -1 : 1;
     Eigen::Vector3d d = unit_vector(rng);
     d.z() = side * std::max(std::abs(d.z()), 0.1);
-    const double height = side * uniform(rng, 0.5, 3);
+    const double height = side * uniform(rng, 0.5, 3);  // z, y, x: GCC's order (drawn_vector)
     const double y = uniform(rng, -3, 3);
     return {Eigen::Vector3d(uniform(rng, -3, 3), y, height), d};
   }
@@ -89,7 +89,7 @@ Eigen::Vector3d boundary_point(const std::string& shape, std::mt19937_64& rng) {
   const Eigen::Vector3d rim(std::cos(angle), std::sin(angle), 0);
   const double sign = unit(rng) < 0 ? -1 : 1;
   if (shape == "box") {
-    const double z = unit(rng);
+    const double z = unit(rng);  // before y: GCC's order (drawn_vector)
     Eigen::Vector3d p(sign, unit(rng) < 0 ? -1 : 1, z);  // an edge, or a corner
     if (pick(rng) == 0) p.z() = sign;
     std::swap(p[pick(rng)], p[2]);
