@@ -160,7 +160,7 @@ bool identical(const std::optional<Hit>& a, const std::optional<Hit>& b) {
 
 TEST_CASE("Accurate, spheres under rigid and similarity transforms: t from the world-space quadric, correctly rounded",
           "[accurate][reference]") {
-  // detail::world_sphere_hit: F(w) = |w|² + wᵀHw − r with r = (A·Aᵀ)₀₀ and H = −E + E² from
+  // detail::world_sphere_hit: F(w) = |w|² + wᵀHw − r with r = (A·Aᵀ)₀₀ and H = −E from
   // E = A·Aᵀ/r − I, w = (o − c) + t·d as pairs, |w|² by Dot2, and Newton's steps from the
   // fast t. Each step's correction is a few ulps of t carrying a relative error of a few u,
   // and F's own error is about u² of |w|², so t is rounded once from within about 2^-40 ulp of
@@ -268,8 +268,9 @@ TEST_CASE("Accurate, grazing rays whose fast t lies between two nearly equal roo
           "[accurate][reference]") {
   // Outside the mode's promise, but it must not make things worse. Three grazing cases, as
   // `rayform generate grazing --cases 7000 --seed 5` writes them (written out here, so that the
-  // test keeps its cases should the generator change). The fast s0 sits near the vertex of the line's quadratic: Newton's first step
-  // overshot by up to 10% of t and its second came half of the way back, leaving t
+  // test keeps its cases should the generator change). The fast s0 sits near the vertex of the
+  // line's quadratic: Newton's first step overshot by up to 10% of t and its second came half
+  // of the way back, leaving t
   // 1.5·10¹⁴ to 3.6·10¹⁴ ulps off where the fast t is 2.2·10⁷ to 4.5·10⁷ ulps off
   // (refined_hit now answers fast there: a second step against the first by more than 0.45
   // of it). The exact t is the reference's.

@@ -657,13 +657,17 @@ RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const FacePl
 /// similarity transforms) as a world-space quadric, so that its hits need no object point and
 /// no inverse. The sphere is |A⁻¹w|² = 1 for w = x − c, i.e. wᵀG⁻¹w = 1 with G = A·Aᵀ. With
 /// r = G₀₀ and E = G/r − I (about u: A's rows are orthogonal and equally long up to their
-/// roundings), G⁻¹ = (I + E)⁻¹/r = (I + H)/r with H = −E + E² + O(|E|³), so the surface is
+/// roundings), G⁻¹ = (I + E)⁻¹/r = (I + H)/r with H = −E + O(|E|²), so the surface is
 /// F(w) = |w|² + wᵀHw − r = 0, ∇F = 2(I + H)·w. Along a line F is r times the object-space
 /// function |y|² − 1 in exact arithmetic, so Newton's steps are the object-space ones and
 /// refined_hit's thresholds hold as they are. Formed from A alone:
 /// - G's entries by Dot2 (TwoProd, TwoSum), pairs within about u² of them; r = G₀₀ as a pair;
 /// - E_ij = (G_ij − r·δ_ij)/r_hi in doubles: about u in size, so their errors are about u²;
-/// - H = −E + E·E (the truncation, |E|³, is below 2^-120 under the check |E_ij| ≤ 2^-40).
+/// - H = −E: the dropped wᵀE²w is below 2^-76 of |w|² under the check |E_ij| ≤ 2^-40, and
+///   about 40u² (2^-101) for an E of a few u, far below the u of |w|² that t needs
+///   (world_sphere_hit).
+///   An earlier version kept E² too, a 3x3 product formed on every hit of an unprepared
+///   instance, for no change in t.
 /// `usable` is false where that check fails (it should not for these kinds, which
 /// `from_matrix` grants only within 16u of orthogonality) or r is outside [2^-900, 2^900], so
 /// that no square of a point within 1024 radii, nor its TwoProd's error, overflows or
@@ -702,7 +706,7 @@ inline WorldSphere world_sphere(const Transform& m) {
   e(0, 2) = e(2, 0) = off(0, 2);
   e(1, 2) = e(2, 1) = off(1, 2);
   if (!(e.cwiseAbs().maxCoeff() <= 0x1p-40)) return s;
-  const Eigen::Matrix3d h = e * e - e;
+  const Eigen::Matrix3d h = -e;
   s.h00 = h(0, 0);
   s.h11 = h(1, 1);
   s.h22 = h(2, 2);
