@@ -245,6 +245,23 @@ template <class Shape>
   }
 }
 
+/// certified_by_balls behind a call GCC is told is cold, for every shape but the cone. A cold
+/// callee makes GCC treat the static filter's undecided branch as unlikely in the inlined
+/// query, and lay out and allocate the query around that. Measured on 2026-12-20 in three
+/// `rayform bench --primitive P --seconds 1` runs per build, alternating with the build
+/// without it (certified/fast in each run): the cylinder's rigid query 2.06–2.41 → 1.77–1.83,
+/// its affine one 2.03–2.34 → 1.73–1.76, the sphere's rigid one 1.64–1.87 → 1.59–1.60, the
+/// other rows within their runs' spread. With certified_by_balls itself cold for every shape,
+/// the cone's rigid and affine queries went from 40–41 to 58–61 ns (GCC 12 compiled its query
+/// differently; not traced further), so the cone keeps the plain call (docs/performance.md).
+template <class Shape>
+inline constexpr bool k_cold_ball_fallback = !std::is_same_v<Shape, Cone>;
+template <class Shape>
+[[gnu::noinline, gnu::cold]] CertifiedAnswer certified_by_balls_cold(const CertifiedInstance<Shape>& prepared,
+                                                                     const Ray& ray) {
+  return certified_by_balls(prepared, ray);
+}
+
 /// The world normal of a static-filter hit: normal_to_world's computation, forced inline for
 /// the plane and the disk and called for the rest. Measured on the AMD machine in `rayform
 /// bench`, interleaved runs of the two builds (docs/performance.md; not re-measured on the
@@ -295,7 +312,11 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
       return answer;
     }
   }
-  return detail::certified_by_balls(prepared, ray);
+  if constexpr (detail::k_cold_ball_fallback<Shape>) {
+    return detail::certified_by_balls_cold(prepared, ray);
+  } else {
+    return detail::certified_by_balls(prepared, ray);
+  }
 }
 
 /// Certified mode for a one-off query: prepares the instance (about as costly as the query
