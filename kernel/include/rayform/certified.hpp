@@ -251,9 +251,10 @@ template <class Shape>
 /// `rayform bench --primitive P --seconds 1` runs per build, alternating with the build
 /// without it (certified/fast in each run): the cylinder's rigid query 2.06–2.41 → 1.77–1.83,
 /// its affine one 2.03–2.34 → 1.73–1.76, the sphere's rigid one 1.64–1.87 → 1.59–1.60, the
-/// other rows within their runs' spread. With certified_by_balls itself cold for every shape,
-/// the cone's rigid and affine queries went from 40–41 to 58–61 ns (GCC 12 compiled its query
-/// differently; not traced further), so the cone keeps the plain call (docs/performance.md).
+/// other rows within their runs' spread. Through the cold call the cone's rigid and affine
+/// queries took 55–60 ns against 40–43 through the plain one (three interleaved runs; GCC 12
+/// compiled its query differently, not traced further), so the cone keeps the plain call
+/// (docs/performance.md).
 template <class Shape>
 inline constexpr bool k_cold_ball_fallback = !std::is_same_v<Shape, Cone>;
 template <class Shape>
