@@ -270,10 +270,9 @@ TEST_CASE("Accurate, grazing rays whose fast t lies between two nearly equal roo
   // `rayform generate grazing --cases 7000 --seed 5` writes them (written out here, so that the
   // test keeps its cases should the generator change). The fast s0 sits near the vertex of the
   // line's quadratic: Newton's first step overshot by up to 10% of t and its second came half
-  // of the way back, leaving t
-  // 1.5·10¹⁴ to 3.6·10¹⁴ ulps off where the fast t is 2.2·10⁷ to 4.5·10⁷ ulps off
-  // (refined_hit now answers fast there: a second step against the first by more than 0.45
-  // of it). The exact t is the reference's.
+  // of the way back, leaving t 1.5·10¹⁴ to 3.6·10¹⁴ ulps off where the fast t is 2.2·10⁷ to
+  // 4.5·10⁷ ulps off (refined_hit now answers fast there: a second step against the first by
+  // more than 0.45 of it). The exact t is the reference's.
   const cases::Evaluator accurate = cases::evaluator("accurate"), fast = cases::evaluator("fast");
   for (const char* line : {
            R"({"id":"grazing-cylinder-7","shape":"cylinder","transform":[{"scale":[0.4064418315941571,1.3000539364413144,3.4788676518874198]},{"rotate_x":130.15682864228836},{"rotate_y":-87.7139842557585},{"rotate_z":-69.03808521629041},{"translate":[-5.952944831419852,-8.034232702968746,-3.909656190252817]}],"ray":{"origin":[-3.2724870899003102,-12.618940012191542,-2.6011867311011736],"direction":[-1.5108141112070912,0.8439559291701824,-0.3338602697550363],"t_min":0.0}})",

@@ -666,8 +666,6 @@ RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const FacePl
 /// - H = −E: the dropped wᵀE²w is below 2^-76 of |w|² under the check |E_ij| ≤ 2^-40, and
 ///   about 40u² (2^-101) for an E of a few u, far below the u of |w|² that t needs
 ///   (world_sphere_hit).
-///   An earlier version kept E² too, a 3x3 product formed on every hit of an unprepared
-///   instance, for no change in t.
 /// `usable` is false where that check fails (it should not for these kinds, which
 /// `from_matrix` grants only within 16u of orthogonality) or r is outside [2^-900, 2^900], so
 /// that no square of a point within 1024 radii, nor its TwoProd's error, overflows or
@@ -722,9 +720,9 @@ inline WorldSphere world_sphere(const Transform& m) {
 /// exactly, by TwoSum; t₀·d by TwoProd), F(w) = |w|² − r by Dot2 (the squares by TwoProd,
 /// their hi parts and −r summed pairwise by TwoSum, the errors gathered), plus wᵀHw in
 /// doubles (H is about u, so its rounding is about u² of |w|²), and Newton's steps along d
-/// exactly as refined_hit takes them, with its thresholds. w is not renormalised: its lo part is within about u·(|o − c| + |t₀·d|), at most
-/// about 2^11·u of the radius within k_recentring_distance, so the dropped lo² is below 2^-80
-/// of |w|², where t needs about u. The normal is ∇F = 2(I + H)·w at the refined point,
+/// exactly as refined_hit takes them, with its thresholds. w is not renormalised: its lo part
+/// is within about u·(|o − c| + |t₀·d|), at most about 2^11·u of the radius within
+/// k_recentring_distance, so the dropped lo² is below 2^-80 of |w|², where t needs about u. The normal is ∇F = 2(I + H)·w at the refined point,
 /// normalised (the exact world gradient to about u², whatever the signs of A's scale); the
 /// object point is A⁻¹·w by the kernel's inverse. The error of that inverse reaches neither t
 /// nor the normal. Against the object-space path (object_point_pair, then refined_hit) this
