@@ -1,11 +1,16 @@
 // The accurate mode against the exact reference: faithful t and near-exact normals on every
 // primitive and every well-conditioned suite family.
 #include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <boost/multiprecision/cpp_bin_float.hpp>
+#include <boost/multiprecision/eigen.hpp>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <string>
 #include <variant>
+#include <vector>
 
 #include "check.hpp"
 #include "rayform/accurate.hpp"
@@ -289,5 +294,67 @@ TEST_CASE("Accurate, grazing rays whose fast t lies between two nearly equal roo
     const double exact_t = exact.hit->rounded.t;
     CAPTURE(a->t, f->t, exact_t);
     REQUIRE(ulp_distance(a->t, exact_t) <= ulp_distance(f->t, exact_t));
+  }
+}
+
+namespace {
+
+/// R·diag(s) + c for the rotation Rz(z)·Ry(y)·Rx(x) (radians), given as a matrix (so that the
+/// inverse is from_matrix's adjugate) or composed from the builders (their closed forms).
+Transform rotated_scale(const Eigen::Vector3d& s, double x, double y, double z, const Eigen::Vector3d& c,
+                        bool as_matrix) {
+  const Transform built = Transform::translate(c) * Transform::rotate_z(z) * Transform::rotate_y(y) *
+                          Transform::rotate_x(x) * Transform::scale(s);
+  return as_matrix ? Transform::from_matrix(built.world_from_object()) : built;
+}
+
+}  // namespace
+
+TEST_CASE("Accurate, the affine normal's inverse transpose from A alone: within 5u per column whatever κ",
+          "[accurate]") {
+  // detail::inverse_transpose: N = A·G⁻¹ to first order in E (G = AᵀA = D(I + E)D), each column
+  // within 5u/|a_j| of the exact A⁻ᵀ's (the derivation is in its comment). The exact A⁻ᵀ here
+  // is the double A's, inverted in 100-digit arithmetic; 5u/|a_j| is the derived bound, plus
+  // the dropped E² term (below 2^-77/|a_j|). Rotated scales from 1.5 to 10¹², as matrices and
+  // from the builders, and one whose columns are orthogonal only to 10⁻¹³; a shear, columns
+  // orthogonal to 10⁻¹¹ only (above 2^-40) and the non-affine kinds get none.
+  using Big = boost::multiprecision::cpp_bin_float_100;
+  const double u = unit_roundoff<double>;
+  std::vector<Transform> usable;
+  for (const bool as_matrix : {false, true}) {
+    usable.push_back(rotated_scale({1, 1.5, 1}, 0.3, -1.2, 2.9, {1, 2, 3}, as_matrix));
+    usable.push_back(rotated_scale({0.3, 4.0, 1.0 / 3}, 1.3, -2.1, 0.7, {3.25, -7.5, 1e3 / 3}, as_matrix));
+    usable.push_back(rotated_scale({1e6, 1, 1e-6}, 2.2, 0.4, -1.7, {-2.4, 0.1, -0.5}, as_matrix));
+    usable.push_back(rotated_scale({3, 1e-5, 7e5}, -0.9, 1.9, 0.2, {5, -5, 5}, as_matrix));
+  }
+  Eigen::Matrix4d nearly = rotated_scale({2, 3, 0.5}, 0.5, 0.6, 0.7, {0, 0, 0}, false).world_from_object();
+  Eigen::Matrix4d skewed = nearly;
+  nearly.col(0) += 1e-13 * nearly.col(1);  // columns 0 and 1 now at cos 1.5·10⁻¹³
+  skewed.col(0) += 1e-11 * skewed.col(1);
+  usable.push_back(Transform::from_matrix(nearly));
+  for (const Transform& m : usable) {
+    CAPTURE(m.world_from_object());
+    REQUIRE(m.kind() == TransformKind::affine);
+    const detail::InverseTranspose it = detail::inverse_transpose(m);
+    REQUIRE(it.usable);
+    Eigen::Matrix<Big, 3, 3> a;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) a(i, j) = m.world_from_object()(i, j);
+    }
+    const Eigen::Matrix<Big, 3, 3> exact = a.inverse().transpose();
+    for (int j = 0; j < 3; ++j) {
+      Big error = 0;
+      for (int k = 0; k < 3; ++k) error += (Big(it.n(k, j)) - exact(k, j)) * (Big(it.n(k, j)) - exact(k, j));
+      // The column's error in units of u/|a_j|.
+      const double scaled = static_cast<double>(sqrt(error)) * m.world_from_object().col(j).head<3>().norm() / u;
+      CAPTURE(j);
+      REQUIRE(scaled <= 5 + 0x1p-77 / u);
+    }
+  }
+  const Transform shear = Transform::scale({1, 2, 3}) * Transform::rotate_z(0.5) * Transform::scale({1, 5, 1});
+  for (const Transform& m : {shear, Transform::from_matrix(skewed), Transform::rotate_x(0.5),
+                             Transform::scale({2, 2, 2}), Transform::translate({1, 2, 3})}) {
+    CAPTURE(m.world_from_object());
+    REQUIRE_FALSE(detail::inverse_transpose(m).usable);
   }
 }

@@ -27,8 +27,9 @@ double gradient_norm(const Shape&, const Eigen::Vector3d& p) {
 /// moves by at most point_error/|g| (plus u for the rounding of g, folded into point_error by
 /// the caller). A⁻ᵀ amplifies a change of direction by at most κ₂ ≤ 3κ∞. The kernel's inverse
 /// transpose is within u + ρ² of the exact one (ρ its relative error); the rigid and
-/// similarity path uses A itself, off by A's departure from orthogonality; normalising adds
-/// gamma(3). Doubled for second-order terms.
+/// similarity path uses A itself, off by A's departure from orthogonality; the accurate
+/// mode's affine normal adds 15u of its own; normalising adds gamma(3). Doubled for
+/// second-order terms.
 template <class AnyShape>
 double normal_angle_bound(const Transform& m, const Hit& hit, const AnyShape& shape, double point_error) {
   const Eigen::Vector3d& p = hit.object_point;
@@ -41,8 +42,11 @@ double normal_angle_bound(const Transform& m, const Hit& hit, const AnyShape& sh
     const Eigen::Matrix3d ata = a.transpose() * a;
     transform = infinity_norm(Eigen::Matrix3d(ata / ata(0, 0) - Eigen::Matrix3d::Identity())) + gamma(4);
   }
+  // The accurate mode's affine normal, through detail::inverse_transpose where A's columns are
+  // orthogonal, is within √3·8u + u ≈ 15u of A⁻ᵀ·g's direction whatever κ: not amplified.
+  const double direct = m.kind() == TransformKind::affine ? 15 * unit_roundoff<double> : 0;
   const double point = std::isinf(g) ? 0 : point_error / g;
-  return 2 * (kappa * (point + transform) + gamma(3));
+  return 2 * (kappa * (point + transform) + direct + gamma(3));
 }
 
 }  // namespace rayform::testing

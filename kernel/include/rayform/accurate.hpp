@@ -315,6 +315,65 @@ template <class Shape>
   return intersect(instance, ray);
 }
 
+/// A⁻ᵀ for an affine A whose columns are orthogonal to within 2^-40 (every M = Tr·R·Sc, whose
+/// columns are R's scaled by Sc's factors), formed from A alone so that neither the kernel's
+/// inverse nor a solve is needed for a normal, column by column to a few u of its column's
+/// size 1/|a_j| whatever κ(A) is. With G = AᵀA = D(I + E)D, D² = diag G and E zero on its
+/// diagonal (|E_ij| ≤ 2^-40 checked), A⁻ᵀ = A·G⁻¹ and G⁻¹ = D⁻¹(I − E + E²(I + E)⁻¹)D⁻¹; the
+/// dropped E² term is below 2^-77 of D⁻¹, so with c_j = 1/G_jj and e_ij = c_i·G_ij (about E_ij
+/// times |a_j|/|a_i|)
+///   N_kj = c_j·(a_kj − Σ_{i≠j} a_ki·e_ij).
+/// G's entries come by Dot2 (TwoProd, TwoSum), rounded once: the off-diagonal ones are about
+/// u of |a_i||a_j| and would have no correct digit in doubles. The rounding of c_j (2u), of
+/// the two fused sums (2u of |a_kj|, the e terms being about 2^-40 of it) and of the product
+/// (u) leave column j within 5u·|a_j|·c_j = 5u/|a_j| of its exact value; the normal N·g then
+/// adds gamma(3) of Σ_j |N_:j|·|g_j|, and both sums are at most √3·|D⁻¹g|, while the exact
+/// A⁻ᵀg = Q(I + E)⁻¹D⁻¹g (Q = A·D⁻¹, orthonormal to within E) is at least (1 − 2^-38)·|D⁻¹g|
+/// long. The normal's direction is therefore within √3·(5u + 3u) ≈ 14u of A⁻ᵀg's, plus u for
+/// normalising: a bound independent of κ, where the kernel's inverse from `from_matrix` is
+/// within about κ·u of A⁻¹ and a solve refined against it within about (κ·u)².
+/// `usable` is false for other kinds, where the check fails, where a G_jj is outside
+/// [2^-900, 2^900] (so that no square or TwoProd error leaves double's range) or N is not
+/// finite; the normal is then solved with refinement (refined_hit).
+struct InverseTranspose {
+  Eigen::Matrix3d n = Eigen::Matrix3d::Zero();
+  bool usable = false;
+};
+inline InverseTranspose inverse_transpose(const Transform& m) {
+  InverseTranspose it;
+  if (m.kind() != TransformKind::affine) return it;
+  const Eigen::Matrix4d& f = m.world_from_object();
+  const auto gram = [&f](int i, int j) {  // (AᵀA)_ij = Σ_k a_ki·a_kj by Dot2, rounded once
+    const DoubleDouble p0 = two_product(f(0, i), f(0, j)), p1 = two_product(f(1, i), f(1, j)),
+                       p2 = two_product(f(2, i), f(2, j));
+    const DoubleDouble first = two_sum(p0.hi, p1.hi), sum = two_sum(first.hi, p2.hi);
+    return sum.hi + ((first.lo + sum.lo) + ((p0.lo + p1.lo) + p2.lo));
+  };
+  double c[3];
+  for (int j = 0; j < 3; ++j) {
+    const double g = gram(j, j);
+    if (!(g >= 0x1p-900 && g <= 0x1p900)) return it;
+    c[j] = 1 / g;
+  }
+  double e[3][3] = {};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i + 1; j < 3; ++j) {
+      const double g = gram(i, j);
+      e[i][j] = c[i] * g;
+      e[j][i] = c[j] * g;
+      if (!(e[i][j] * e[j][i] <= 0x1p-80)) return it;  // E_ij² = G_ij²/(G_ii·G_jj)
+    }
+  }
+  for (int j = 0; j < 3; ++j) {
+    const int i0 = (j + 1) % 3, i1 = (j + 2) % 3;
+    for (int k = 0; k < 3; ++k) {
+      it.n(k, j) = c[j] * ((f(k, j) - f(k, i0) * e[i0][j]) - f(k, i1) * e[i1][j]);
+    }
+  }
+  it.usable = it.n.allFinite();
+  return it;
+}
+
 /// The Newton steps and the answer, for a fast hit `found` at object point `p` (pairs) on a
 /// line of object direction `direction`, at line parameter s0 = found.hit.t measured from a
 /// point `shift` (a pair) along the world ray. One Newton step on the part's implicit
@@ -325,7 +384,8 @@ template <class Shape>
 /// the fast answer is returned instead.
 template <class Shape>
 RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, const Ray& ray, const PartHit& found,
-                                              Vector3Pair p, const Vector3Pair& direction, DoubleDouble shift) {
+                                              Vector3Pair p, const Vector3Pair& direction, DoubleDouble shift,
+                                              const InverseTranspose* prepared_inverse = nullptr) {
   const Transform& m = instance.world_from_object;
   const Eigen::Vector3d& v = direction.hi;
   const double s0 = found.hit.t;
@@ -387,7 +447,16 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
     }
   }
   if (m.kind() != TransformKind::affine) return Hit{t, at(ray, t), normal_to_world_inline(m, g), object_point};
-  // n ∝ A⁻ᵀ·g, solved with the kernel's Xᵀ and refined against Aᵀ.
+  InverseTranspose formed;
+  const InverseTranspose& inverse = prepared_inverse ? *prepared_inverse : (formed = inverse_transpose(m));
+  if (inverse.usable) {
+    const Eigen::Matrix3d& n = inverse.n;
+    Eigen::Vector3d w;
+    for (int i = 0; i < 3; ++i) w[i] = (n(i, 0) * g[0] + n(i, 1) * g[1]) + n(i, 2) * g[2];
+    return Hit{t, at(ray, t), detail::unit_world_normal(m, w, g), object_point};
+  }
+  // Columns not orthogonal (a shear): n ∝ A⁻ᵀ·g, solved with the kernel's Xᵀ and refined
+  // against Aᵀ.
   const Vector3Pair n = solve_refined(m.world_from_object().transpose(), m.object_from_world().transpose(),
                                       {g, Eigen::Vector3d::Zero()});
   // Summed component by component (Eigen's n.hi + n.lo was materialised by an out-of-line call).
@@ -826,19 +895,22 @@ template <class Shape, class Faces>
   return Hit{crossing->t, at(ray, crossing->t), crossing->normal, object_point};
 }
 
-/// What prepare_accurate forms once per instance: its shape's face planes (face_planes) and,
-/// for the sphere, its world-space quadric (world_sphere; an empty struct for other shapes).
+/// What prepare_accurate forms once per instance: its shape's face planes (face_planes), for
+/// the sphere its world-space quadric (world_sphere; an empty struct for other shapes) and the
+/// inverse transpose of an affine A with orthogonal columns (inverse_transpose).
 struct NoWorldSphere {};
 template <class Shape>
 struct PreparedParts {
   FacePlanes<Shape> faces;
   std::conditional_t<std::is_same_v<Shape, Sphere>, WorldSphere, NoWorldSphere> sphere;
+  InverseTranspose inverse;
 };
 template <class Shape>
 PreparedParts<Shape> prepared_parts(const Transform& m) {
   PreparedParts<Shape> parts;
   parts.faces = face_planes<Shape>(m);
   if constexpr (std::is_same_v<Shape, Sphere>) parts.sphere = world_sphere(m);
+  parts.inverse = inverse_transpose(m);
   return parts;
 }
 
@@ -876,7 +948,7 @@ std::optional<Hit> accurate_query(const Instance<Shape>& instance, const Prepare
     }
   }
   return detail::refined_hit(instance, ray, *found, detail::object_point_pair(m, ray, found->hit.t, r),
-                             {r.direction, Eigen::Vector3d::Zero()}, {0, 0});
+                             {r.direction, Eigen::Vector3d::Zero()}, {0, 0}, prepared ? &prepared->inverse : nullptr);
 }
 }  // namespace detail
 
@@ -903,10 +975,11 @@ std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray
 }
 
 /// An instance prepared for accurate queries: the world-space planes of its shape's faces
-/// (detail::face_plane: a cross product of two of A's columns and det A, as pairs) and the
+/// (detail::face_plane: a cross product of two of A's columns and det A, as pairs), the
 /// sphere's world-space quadric under rigid and similarity transforms (detail::world_sphere)
-/// formed once, here, rather than on every hit. Its answers are those of the unprepared
-/// instance, bit for bit.
+/// and the normals' inverse transpose under affine transforms (detail::inverse_transpose),
+/// formed once, here, rather than on every hit. Its answers are those of the
+/// unprepared instance, bit for bit.
 template <class Shape>
 struct AccurateInstance {
   Instance<Shape> instance;
