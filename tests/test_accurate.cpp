@@ -358,3 +358,47 @@ TEST_CASE("Accurate, the affine normal's inverse transpose from A alone: within 
     REQUIRE_FALSE(detail::inverse_transpose(m).usable);
   }
 }
+
+TEST_CASE("Accurate, ill-conditioned rotated scales (κ to 10¹²): the ray refined before deciding, t faithful",
+          "[accurate][reference]") {
+  // Past κ∞ = 2^20 (k_refined_ray_condition) the fast object ray is too far off for two Newton
+  // steps from its t: with the fast kernel deciding, these rays' t was off by up to 10¹¹ ulps
+  // (R·diag(10⁶, 1, 10⁻⁶)). The benign family's object-space rays, placed by rotated scales with
+  // κ from 10⁹ to 10¹², given as matrices and from the builders; prepared and unprepared
+  // instances must agree bit for bit. Coverage: the hits whose fast t is more than 2^-30 off,
+  // which the near path could not have made faithful.
+  const cases::Evaluator accurate = cases::evaluator("accurate"), fast = cases::evaluator("fast");
+  std::vector<Transform> transforms;
+  for (const bool as_matrix : {false, true}) {
+    transforms.push_back(rotated_scale({1e6, 1, 1e-6}, 2.2, 0.4, -1.7, {-2.4, 0.1, -0.5}, as_matrix));
+    transforms.push_back(rotated_scale({3, 1e-5, 7e5}, -0.9, 1.9, 0.2, {5, -5, 5}, as_matrix));
+    transforms.push_back(rotated_scale({1, 1, 1e-9}, 0.8, -0.3, 1.1, {0.5, 0.25, 1}, as_matrix));
+  }
+  for (const std::string& shape : cases::shape_names()) {
+    long hits = 0, far_off = 0;
+    for (const Transform& m : transforms) {
+      REQUIRE(detail::near_squared(m) < 0);
+      for (const cases::Case& benign : cases::suite_cases("benign", shape, 100, 20261221)) {
+        const Ray object_ray = to_object_space(benign.transform, benign.ray);
+        const Eigen::Matrix4d& f = m.world_from_object();
+        const cases::Case c{benign.id, benign.shape, m,
+                            Ray{f.topLeftCorner<3, 3>() * object_ray.origin + f.topRightCorner<3, 1>(),
+                                f.topLeftCorner<3, 3>() * object_ray.direction}};
+        CAPTURE(shape, c.id.dump(), m.world_from_object(), c.ray.origin.transpose(), c.ray.direction.transpose());
+        const auto [hit, exact_t] = require_faithful(accurate, c);
+        std::visit(
+            [&](const auto& s) {
+              const Instance instance{s, m};
+              REQUIRE(identical(intersect_accurate(prepare_accurate(instance), c.ray), intersect_accurate(instance, c.ray)));
+            },
+            c.shape);
+        if (!hit) continue;
+        ++hits;
+        const std::optional<Hit> f_hit = fast(c);
+        if (f_hit && std::abs(f_hit->t - exact_t) > 0x1p-30 * std::abs(exact_t)) ++far_off;
+      }
+    }
+    CHECK(hits >= 250);    // coverage only: half of the 6 × 100 rays hit
+    CHECK(far_off >= 10);  // coverage only
+  }
+}

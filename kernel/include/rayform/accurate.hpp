@@ -307,6 +307,19 @@ inline ObjectRayPair object_ray_pair(const Transform& m, const Ray& ray) {
 /// from) lose digits, so the ray is refined and recentred first.
 inline constexpr double k_recentring_distance = 1024;
 
+/// κ∞(A) = ‖A‖∞·‖X‖∞ beyond which the accurate mode refines the object ray before deciding,
+/// wherever the origin is, as it does for a far origin (intersect_accurate_far). The fast
+/// object ray is off by about κ·u·|o'| (|o'| ≤ k_recentring_distance), so the fast t where
+/// Newton's steps start is off by a relative ε of up to about κ·2^-43 (for a ray not near
+/// tangency), and the steps move along the fast direction, itself off by about κ·u. From ε
+/// the first step leaves about C·ε² + κu·ε (C ≤ 512, refined_hit), the second the square of
+/// that times C plus the κu·ε by which the fast direction moved the point off the line: at
+/// κ = 2^20, ε ≤ 2^-23, about 2^-56, within an ulp. Past it, rays aimed at an ellipsoid under
+/// a matrix R·diag(10⁶, 1, 10⁻⁶) (κ about 10¹²) had fast t's 10⁻⁴–10⁻³ off, and the two steps
+/// left 10⁸–10¹¹ ulps. The bench's and the suites' transforms (scales within 10^±6 of each
+/// other, κ below 2^20) stay on the near path.
+inline constexpr double k_refined_ray_condition = 0x1p20;
+
 namespace detail {
 
 /// The fast kernel's answer, where a refined t left (t_min, t_max). Out of line and cold.
@@ -847,6 +860,24 @@ RAYFORM_INLINE std::optional<Hit> world_sphere_hit(const Instance<Shape>& instan
   return Hit{t, at(ray, t), normal, object_point};
 }
 
+/// Whether κ∞ of M's linear part, with the kernel's inverse, exceeds k_refined_ray_condition.
+inline bool ill_conditioned(const Transform& m) {
+  const Eigen::Matrix4d &f = m.world_from_object(), &x = m.object_from_world();
+  double a = 0, b = 0;
+  for (int i = 0; i < 3; ++i) {
+    a = std::max(a, std::abs(f(i, 0)) + std::abs(f(i, 1)) + std::abs(f(i, 2)));
+    b = std::max(b, std::abs(x(i, 0)) + std::abs(x(i, 1)) + std::abs(x(i, 2)));
+  }
+  return !(a * b <= k_refined_ray_condition);
+}
+
+/// The squared object-space distance within which the fast kernel's own object ray decides:
+/// k_recentring_distance², or −1 (none) for an ill-conditioned affine transform.
+inline double near_squared(const Transform& m) {
+  if (m.kind() == TransformKind::affine && ill_conditioned(m)) return -1;
+  return k_recentring_distance * k_recentring_distance;
+}
+
 /// The face planes of an unprepared instance: each formed on a face hit, in face_hit_in_world.
 struct UnpreparedFaces {};
 
@@ -896,14 +927,16 @@ template <class Shape, class Faces>
 }
 
 /// What prepare_accurate forms once per instance: its shape's face planes (face_planes), for
-/// the sphere its world-space quadric (world_sphere; an empty struct for other shapes) and the
-/// inverse transpose of an affine A with orthogonal columns (inverse_transpose).
+/// the sphere its world-space quadric (world_sphere; an empty struct for other shapes), the
+/// inverse transpose of an affine A with orthogonal columns (inverse_transpose) and the
+/// near path's squared distance (near_squared).
 struct NoWorldSphere {};
 template <class Shape>
 struct PreparedParts {
   FacePlanes<Shape> faces;
   std::conditional_t<std::is_same_v<Shape, Sphere>, WorldSphere, NoWorldSphere> sphere;
   InverseTranspose inverse;
+  double near_squared = 0;
 };
 template <class Shape>
 PreparedParts<Shape> prepared_parts(const Transform& m) {
@@ -911,6 +944,7 @@ PreparedParts<Shape> prepared_parts(const Transform& m) {
   parts.faces = face_planes<Shape>(m);
   if constexpr (std::is_same_v<Shape, Sphere>) parts.sphere = world_sphere(m);
   parts.inverse = inverse_transpose(m);
+  parts.near_squared = near_squared(m);
   return parts;
 }
 
@@ -923,7 +957,7 @@ std::optional<Hit> accurate_query(const Instance<Shape>& instance, const Prepare
   const Transform& m = instance.world_from_object;
   const bool linear = m.kind() != TransformKind::identity && m.kind() != TransformKind::translation;
   const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
-  if (!(r.origin.squaredNorm() <= k_recentring_distance * k_recentring_distance)) {
+  if (!(r.origin.squaredNorm() <= (prepared ? prepared->near_squared : near_squared(m)))) {
     return detail::intersect_accurate_far(instance, ray);
   }
   const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, r);
@@ -976,9 +1010,10 @@ std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray
 
 /// An instance prepared for accurate queries: the world-space planes of its shape's faces
 /// (detail::face_plane: a cross product of two of A's columns and det A, as pairs), the
-/// sphere's world-space quadric under rigid and similarity transforms (detail::world_sphere)
-/// and the normals' inverse transpose under affine transforms (detail::inverse_transpose),
-/// formed once, here, rather than on every hit. Its answers are those of the
+/// sphere's world-space quadric under rigid and similarity transforms (detail::world_sphere),
+/// the normals' inverse transpose under affine transforms (detail::inverse_transpose) and
+/// whether A is too ill-conditioned for the fast object ray to decide (detail::near_squared),
+/// formed once, here, rather than on every hit or query. Its answers are those of the
 /// unprepared instance, bit for bit.
 template <class Shape>
 struct AccurateInstance {
