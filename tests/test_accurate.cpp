@@ -377,7 +377,7 @@ TEST_CASE("Accurate, ill-conditioned rotated scales (κ to 10¹²): the ray refi
   for (const std::string& shape : cases::shape_names()) {
     long hits = 0, far_off = 0;
     for (const Transform& m : transforms) {
-      REQUIRE(detail::near_squared(m) < 0);
+      REQUIRE(detail::ill_conditioned(m));
       for (const cases::Case& benign : cases::suite_cases("benign", shape, 100, 20261221)) {
         const Ray object_ray = to_object_space(benign.transform, benign.ray);
         const Eigen::Matrix4d& f = m.world_from_object();

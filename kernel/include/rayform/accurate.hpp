@@ -860,7 +860,8 @@ RAYFORM_INLINE std::optional<Hit> world_sphere_hit(const Instance<Shape>& instan
   return Hit{t, at(ray, t), normal, object_point};
 }
 
-/// Whether κ∞ of M's linear part, with the kernel's inverse, exceeds k_refined_ray_condition.
+/// Whether κ∞ of M's linear part, with the kernel's inverse, exceeds k_refined_ray_condition
+/// (asked of affine transforms only: the other kinds have κ = 1 to within rounding).
 inline bool ill_conditioned(const Transform& m) {
   const Eigen::Matrix4d &f = m.world_from_object(), &x = m.object_from_world();
   double a = 0, b = 0;
@@ -869,13 +870,6 @@ inline bool ill_conditioned(const Transform& m) {
     b = std::max(b, std::abs(x(i, 0)) + std::abs(x(i, 1)) + std::abs(x(i, 2)));
   }
   return !(a * b <= k_refined_ray_condition);
-}
-
-/// The squared object-space distance within which the fast kernel's own object ray decides:
-/// k_recentring_distance², or −1 (none) for an ill-conditioned affine transform.
-inline double near_squared(const Transform& m) {
-  if (m.kind() == TransformKind::affine && ill_conditioned(m)) return -1;
-  return k_recentring_distance * k_recentring_distance;
 }
 
 /// The face planes of an unprepared instance: each formed on a face hit, in face_hit_in_world.
@@ -928,15 +922,15 @@ template <class Shape, class Faces>
 
 /// What prepare_accurate forms once per instance: its shape's face planes (face_planes), for
 /// the sphere its world-space quadric (world_sphere; an empty struct for other shapes), the
-/// inverse transpose of an affine A with orthogonal columns (inverse_transpose) and the
-/// near path's squared distance (near_squared).
+/// inverse transpose of an affine A with orthogonal columns (inverse_transpose) and whether A
+/// is ill-conditioned (ill_conditioned).
 struct NoWorldSphere {};
 template <class Shape>
 struct PreparedParts {
   FacePlanes<Shape> faces;
   std::conditional_t<std::is_same_v<Shape, Sphere>, WorldSphere, NoWorldSphere> sphere;
   InverseTranspose inverse;
-  double near_squared = 0;
+  bool ill_conditioned = false;
 };
 template <class Shape>
 PreparedParts<Shape> prepared_parts(const Transform& m) {
@@ -944,7 +938,7 @@ PreparedParts<Shape> prepared_parts(const Transform& m) {
   parts.faces = face_planes<Shape>(m);
   if constexpr (std::is_same_v<Shape, Sphere>) parts.sphere = world_sphere(m);
   parts.inverse = inverse_transpose(m);
-  parts.near_squared = near_squared(m);
+  parts.ill_conditioned = ill_conditioned(m);
   return parts;
 }
 
@@ -957,7 +951,8 @@ std::optional<Hit> accurate_query(const Instance<Shape>& instance, const Prepare
   const Transform& m = instance.world_from_object;
   const bool linear = m.kind() != TransformKind::identity && m.kind() != TransformKind::translation;
   const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
-  if (!(r.origin.squaredNorm() <= (prepared ? prepared->near_squared : near_squared(m)))) {
+  if (!(r.origin.squaredNorm() <= k_recentring_distance * k_recentring_distance) ||
+      (m.kind() == TransformKind::affine && (prepared ? prepared->ill_conditioned : ill_conditioned(m)))) {
     return detail::intersect_accurate_far(instance, ray);
   }
   const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, r);
@@ -1012,7 +1007,7 @@ std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray
 /// (detail::face_plane: a cross product of two of A's columns and det A, as pairs), the
 /// sphere's world-space quadric under rigid and similarity transforms (detail::world_sphere),
 /// the normals' inverse transpose under affine transforms (detail::inverse_transpose) and
-/// whether A is too ill-conditioned for the fast object ray to decide (detail::near_squared),
+/// whether A is too ill-conditioned for the fast object ray to decide (detail::ill_conditioned),
 /// formed once, here, rather than on every hit or query. Its answers are those of the
 /// unprepared instance, bit for bit.
 template <class Shape>
