@@ -389,7 +389,8 @@ TEST_CASE("Accurate, ill-conditioned rotated scales (κ to 10¹²): the ray refi
         std::visit(
             [&](const auto& s) {
               const Instance instance{s, m};
-              REQUIRE(identical(intersect_accurate(prepare_accurate(instance), c.ray), intersect_accurate(instance, c.ray)));
+              REQUIRE(identical(intersect_accurate(prepare_accurate(instance), c.ray),
+                                intersect_accurate(instance, c.ray)));
             },
             c.shape);
         if (!hit) continue;

@@ -316,8 +316,8 @@ inline constexpr double k_recentring_distance = 1024;
 /// that times C plus the κu·ε by which the fast direction moved the point off the line: at
 /// κ = 2^20, ε ≤ 2^-23, about 2^-56, within an ulp. Past it, rays aimed at an ellipsoid under
 /// a matrix R·diag(10⁶, 1, 10⁻⁶) (κ about 10¹²) had fast t's 10⁻⁴–10⁻³ off, and the two steps
-/// left 10⁸–10¹¹ ulps. The bench's and the suites' transforms (scales within 10^±6 of each
-/// other, κ below 2^20) stay on the near path.
+/// left 10⁸–10¹¹ ulps. The bench's transforms (scales from 0.1 to 10) stay on the near path,
+/// and so do the suites' but the flattest 2% of the flat family's (scale ratios to 10⁶).
 inline constexpr double k_refined_ray_condition = 0x1p20;
 
 namespace detail {
@@ -338,7 +338,7 @@ template <class Shape>
 ///   N_kj = c_j·(a_kj − Σ_{i≠j} a_ki·e_ij).
 /// G's entries come by Dot2 (TwoProd, TwoSum), rounded once: the off-diagonal ones are about
 /// u of |a_i||a_j| and would have no correct digit in doubles. The rounding of c_j (2u), of
-/// the two fused sums (2u of |a_kj|, the e terms being about 2^-40 of it) and of the product
+/// the two fused sums (2u of a_j's size, the e terms being about 2^-40 of it) and of the product
 /// (u) leave column j within 5u·|a_j|·c_j = 5u/|a_j| of its exact value; the normal N·g then
 /// adds gamma(3) of Σ_j |N_:j|·|g_j|, and both sums are at most √3·|D⁻¹g|, while the exact
 /// A⁻ᵀg = Q(I + E)⁻¹D⁻¹g (Q = A·D⁻¹, orthonormal to within E) is at least (1 − 2^-38)·|D⁻¹g|
