@@ -365,8 +365,9 @@ TEST_CASE("Accurate, ill-conditioned rotated scales (κ to 10¹²): the ray refi
   // steps from its t: with the fast kernel deciding, these rays' t was off by up to 10¹¹ ulps
   // (R·diag(10⁶, 1, 10⁻⁶)). The benign family's object-space rays, placed by rotated scales with
   // κ from 10⁹ to 10¹², given as matrices and from the builders; prepared and unprepared
-  // instances must agree bit for bit. Coverage: the hits whose fast t is more than 2^-30 off,
-  // which the near path could not have made faithful.
+  // instances must agree bit for bit. Coverage: the hits whose fast t is more than 2^-30 off
+  // (measured 94 of the box's 300 hits to 296 of the mesh's, GCC 12), where the near path's
+  // two Newton steps would have started too far away.
   const cases::Evaluator accurate = cases::evaluator("accurate"), fast = cases::evaluator("fast");
   std::vector<Transform> transforms;
   for (const bool as_matrix : {false, true}) {
@@ -400,6 +401,6 @@ TEST_CASE("Accurate, ill-conditioned rotated scales (κ to 10¹²): the ray refi
       }
     }
     CHECK(hits >= 250);    // coverage only: half of the 6 × 100 rays hit
-    CHECK(far_off >= 10);  // coverage only
+    CHECK(far_off >= 50);  // coverage only
   }
 }
