@@ -48,6 +48,16 @@ FaithfulHit require_faithful(const cases::Evaluator& accurate, const cases::Case
   return {hit, exact.hit->rounded.t};
 }
 
+/// A benign case's object-space ray placed in the world by `m` instead of its own transform:
+/// origin A·o + c and direction A·v, rounded once per component.
+cases::Case placed(const cases::Case& benign, const Transform& m) {
+  const Ray object_ray = to_object_space(benign.transform, benign.ray);
+  const Eigen::Matrix4d& f = m.world_from_object();
+  return {benign.id, benign.shape, m,
+          Ray{f.topLeftCorner<3, 3>() * object_ray.origin + f.topRightCorner<3, 1>(),
+              f.topLeftCorner<3, 3>() * object_ray.direction}};
+}
+
 }  // namespace
 
 TEST_CASE("Accurate, faithful t and near-exact normals on every primitive's well-conditioned families",
@@ -131,12 +141,8 @@ TEST_CASE("Accurate, faces and caps under linear transforms: t from the face's w
     const bool flat = shape == "plane" || shape == "disk";
     long face_hits = 0;
     for (const cases::Case& benign : cases::suite_cases("benign", shape, 200, 20261216)) {
-      const Ray object_ray = to_object_space(benign.transform, benign.ray);
       for (const Transform& m : {rigid, similar, stretched}) {
-        const Eigen::Matrix4d& f = m.world_from_object();
-        const Ray world{f.topLeftCorner<3, 3>() * object_ray.origin + f.topRightCorner<3, 1>(),
-                        f.topLeftCorner<3, 3>() * object_ray.direction};
-        const cases::Case c{benign.id, benign.shape, m, world};
+        const cases::Case c = placed(benign, m);
         CAPTURE(shape, c.id.dump(), to_string(m.kind()), c.ray.origin.transpose(), c.ray.direction.transpose());
         const auto [hit, exact_t] = require_faithful(accurate, c);
         if (!hit || !(flat || (hit->object_point.array().abs() == 1).any())) continue;
@@ -188,14 +194,10 @@ TEST_CASE("Accurate, spheres under rigid and similarity transforms: t from the w
     const AccurateInstance<Sphere> prepared = prepare_accurate(instance);
     long hits = 0;
     for (const cases::Case& benign : cases::suite_cases("benign", "sphere", 400, 20261220)) {
-      const Ray object_ray = to_object_space(benign.transform, benign.ray);
-      const Eigen::Matrix4d& f = m.world_from_object();
-      const Ray world{f.topLeftCorner<3, 3>() * object_ray.origin + f.topRightCorner<3, 1>(),
-                      f.topLeftCorner<3, 3>() * object_ray.direction};
-      const cases::Case c{benign.id, benign.shape, m, world};
+      const cases::Case c = placed(benign, m);
       CAPTURE(c.id.dump(), c.ray.origin.transpose(), c.ray.direction.transpose());
       const auto [hit, exact_t] = require_faithful(accurate, c);
-      REQUIRE(identical(intersect_accurate(prepared, world), intersect_accurate(instance, world)));
+      REQUIRE(identical(intersect_accurate(prepared, c.ray), intersect_accurate(instance, c.ray)));
       if (!hit) continue;
       ++hits;
       if (scale != 1e140) REQUIRE(hit->t == exact_t);
@@ -251,11 +253,7 @@ TEST_CASE("Accurate, faces of a tiny object far from the world origin: a fast t 
   for (const std::string shape : {"plane", "disk", "box"}) {
     long far_off = 0, hits = 0;
     for (const cases::Case& benign : cases::suite_cases("benign", shape, 200, 20261218)) {
-      const Ray object_ray = to_object_space(benign.transform, benign.ray);
-      const Eigen::Matrix4d& f = m.world_from_object();
-      const cases::Case c{benign.id, benign.shape, m,
-                          Ray{f.topLeftCorner<3, 3>() * object_ray.origin + f.topRightCorner<3, 1>(),
-                              f.topLeftCorner<3, 3>() * object_ray.direction}};
+      const cases::Case c = placed(benign, m);
       CAPTURE(shape, c.id.dump(), c.ray.origin.transpose(), c.ray.direction.transpose());
       const auto [hit, exact_t] = require_faithful(accurate, c);
       if (!hit || !(shape != "box" || (hit->object_point.array().abs() == 1).any())) continue;
@@ -380,11 +378,7 @@ TEST_CASE("Accurate, ill-conditioned rotated scales (κ to 10¹²): the ray refi
     for (const Transform& m : transforms) {
       REQUIRE(detail::ill_conditioned(m));
       for (const cases::Case& benign : cases::suite_cases("benign", shape, 100, 20261221)) {
-        const Ray object_ray = to_object_space(benign.transform, benign.ray);
-        const Eigen::Matrix4d& f = m.world_from_object();
-        const cases::Case c{benign.id, benign.shape, m,
-                            Ray{f.topLeftCorner<3, 3>() * object_ray.origin + f.topRightCorner<3, 1>(),
-                                f.topLeftCorner<3, 3>() * object_ray.direction}};
+        const cases::Case c = placed(benign, m);
         CAPTURE(shape, c.id.dump(), m.world_from_object(), c.ray.origin.transpose(), c.ray.direction.transpose());
         const auto [hit, exact_t] = require_faithful(accurate, c);
         std::visit(

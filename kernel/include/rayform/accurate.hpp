@@ -460,22 +460,24 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
     }
   }
   if (m.kind() != TransformKind::affine) return Hit{t, at(ray, t), normal_to_world_inline(m, g), object_point};
-  InverseTranspose formed;
-  const InverseTranspose& inverse = prepared_inverse ? *prepared_inverse : (formed = inverse_transpose(m));
-  if (inverse.usable) {
-    const Eigen::Matrix3d& n = inverse.n;
+  const auto affine_hit = [&](const InverseTranspose& inverse) RAYFORM_INLINE_LAMBDA {
     Eigen::Vector3d w;
-    for (int i = 0; i < 3; ++i) w[i] = (n(i, 0) * g[0] + n(i, 1) * g[1]) + n(i, 2) * g[2];
+    if (inverse.usable) {
+      const Eigen::Matrix3d& n = inverse.n;
+      for (int i = 0; i < 3; ++i) w[i] = (n(i, 0) * g[0] + n(i, 1) * g[1]) + n(i, 2) * g[2];
+    } else {
+      // Columns not orthogonal (a shear): n ∝ A⁻ᵀ·g, solved with the kernel's Xᵀ and refined
+      // against Aᵀ, summed component by component (Eigen's n.hi + n.lo was materialised by an
+      // out-of-line call).
+      const Vector3Pair n = solve_refined(m.world_from_object().transpose(), m.object_from_world().transpose(),
+                                          {g, Eigen::Vector3d::Zero()});
+      w = {n.hi.x() + n.lo.x(), n.hi.y() + n.lo.y(), n.hi.z() + n.lo.z()};
+    }
+    // An overflowed w (a huge g under a huge A⁻ᵀ) falls back to g's product, rescaled.
     return Hit{t, at(ray, t), detail::unit_world_normal(m, w, g), object_point};
-  }
-  // Columns not orthogonal (a shear): n ∝ A⁻ᵀ·g, solved with the kernel's Xᵀ and refined
-  // against Aᵀ.
-  const Vector3Pair n = solve_refined(m.world_from_object().transpose(), m.object_from_world().transpose(),
-                                      {g, Eigen::Vector3d::Zero()});
-  // Summed component by component (Eigen's n.hi + n.lo was materialised by an out-of-line call).
-  const Eigen::Vector3d sum(n.hi.x() + n.lo.x(), n.hi.y() + n.lo.y(), n.hi.z() + n.lo.z());
-  // An overflowed sum (a huge g under a huge A⁻ᵀ) falls back to g's product, rescaled.
-  return Hit{t, at(ray, t), detail::unit_world_normal(m, sum, g), object_point};
+  };
+  // An unprepared instance forms N here, by the same function: the same answer bit for bit.
+  return prepared_inverse ? affine_hit(*prepared_inverse) : affine_hit(inverse_transpose(m));
 }
 
 /// The accurate mode for an object-space origin farther than k_recentring_distance (or NaN):
