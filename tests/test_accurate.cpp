@@ -86,7 +86,7 @@ TEST_CASE("Accurate, faithful t and near-exact normals on every primitive's well
 TEST_CASE("Accurate, identity and translation transforms: the shortcuts stay faithful and unit", "[accurate][reference]") {
   // The near path's shortcuts apply only here: the plane's and the disk's t taken as the fast
   // kernel's under the identity (one correctly rounded division), every other face's and cap's
-  // t by one division and its exact remainder (detail::face_hit_by_division), the faces' axis
+  // t from the fast t and its exact remainder (detail::face_hit_by_division), the faces' axis
   // normals and the sphere's refined point used as unit normals without normalising. The
   // benign family's object-space rays, placed by the identity and by two translations: one
   // whose components the world origins cancel exactly (o − c is exact), one of small inexact

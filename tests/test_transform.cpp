@@ -56,6 +56,41 @@ TEST_CASE("Transform, translation times its inverse is exactly the identity", "[
   }
 }
 
+TEST_CASE("Transform, translation kinds keep the inverse's translation exactly −c", "[transform]") {
+  // The accurate mode's face hits under translations take the fast kernel's t as fl(N_hi/v),
+  // which holds only if the object origin o + x rounds as −fl(c − o): x = −c exactly. Sums of
+  // translations of mixed magnitudes round, in both matrices; composed with builders that give
+  // the identity kind (a full turn, unit scales), given as a matrix and inverted.
+  std::mt19937_64 rng(20261221);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> exponent(-30, 30);
+  const auto offset = [&] {
+    return Eigen::Vector3d(std::ldexp(unit(rng), exponent(rng)), std::ldexp(unit(rng), exponent(rng)),
+                           std::ldexp(unit(rng), exponent(rng)));
+  };
+  long rounded = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d a = offset(), b = offset(), c = offset();
+    Matrix given = Matrix::Identity();
+    given.topRightCorner<3, 1>() = offset();
+    const Transform composed = Transform::translate(a) * Transform::scale({1, 1, 1}) *
+                               (Transform::translate(b) * Transform::rotate_y_degrees(360)) *
+                               Transform::translate(c);
+    for (const Transform& m : {composed, composed.inverse(), Transform::from_matrix(given),
+                               Transform::from_matrix(given) * composed}) {
+      CAPTURE(i, m.world_from_object());
+      REQUIRE(m.kind() == TransformKind::translation);
+      REQUIRE(m.world_from_object().topLeftCorner<3, 3>() == Eigen::Matrix3d::Identity());
+      REQUIRE(m.object_from_world().topLeftCorner<3, 3>() == Eigen::Matrix3d::Identity());
+      const Eigen::Vector3d forward = m.world_from_object().topRightCorner<3, 1>();
+      REQUIRE(m.object_from_world().topRightCorner<3, 1>() == -forward);
+    }
+    if ((a + b) + c != a + (b + c)) ++rounded;
+  }
+  // Coverage only: the sums round (their order matters) in 470 of the 1000.
+  CHECK(rounded >= 200);
+}
+
 TEST_CASE("Transform, scale times its inverse is within one ulp of the identity", "[transform]") {
   // Each diagonal entry is x·fl(1/x) = (1 + δ), |δ| ≤ u, rounded once more: it lands on
   // 1 − u, 1 or 1 + 2u, so it is at most 2u = ε from 1; off-diagonal entries are exact zeros.

@@ -557,15 +557,21 @@ RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray,
   return two_sum(y0, correction);
 }
 
+/// Whether a shape's faces lie off its centre (all but the plane's and the disk's z = 0).
+template <class Shape>
+inline constexpr bool k_offset_faces = !std::is_same_v<Shape, Plane> && !std::is_same_v<Shape, Disk>;
+
 /// A face or cap side·p_axis = height under an identity or translation transform: the exact
 /// object ray is (o − c, v), so the exact t is N/v_axis with N = (c_axis + side·height) − o_axis,
 /// a sum of three doubles (side = ±1). N as hi + lo by two TwoSums (the second lo part's
-/// rounding is u² of N); t₀ = fl(N_hi/v_axis); the division's remainder N_hi − t₀·v_axis is
-/// exact by one FMA, so t = t₀ + (remainder + N_lo)·(1/v_axis), whose correction (at most about
-/// an ulp of t₀) carries a relative error of 3u: t is rounded once from within u² of the exact t,
-/// faithful, and correctly rounded but for near-ties. No Newton step, no pairs for the point.
-/// Should t leave (t_min, t_max), the fast answer (so also for |v_axis| < 2^-1024, whose
-/// reciprocal overflows and makes t infinite or NaN).
+/// rounding is u² of N; the plane's and the disk's height 0 needs only the first). The fast
+/// kernel's t is already t₀ = fl(N_hi/v_axis): it divides fl(side·height − o'_axis) by v_axis,
+/// and o'_axis = fl(o_axis + (−c_axis)) = −fl(c_axis − o_axis), the inverse's translation being
+/// −c exactly for these kinds (Transform's invariant), so its numerator is N_hi. The division's
+/// remainder N_hi − t₀·v_axis is then exact by one FMA, and t = t₀ + (remainder + N_lo)/v_axis,
+/// whose correction (at most about an ulp of t₀) carries a relative error of 2u: t is rounded
+/// once from within u² of the exact t, faithful, and correctly rounded but for near-ties. No
+/// Newton step, no pairs for the point. Should t leave (t_min, t_max), the fast answer.
 template <class Shape>
 RAYFORM_INLINE std::optional<Hit> face_hit_by_division(const Instance<Shape>& instance, const Ray& ray,
                                                        const PartHit& found) {
@@ -574,12 +580,13 @@ RAYFORM_INLINE std::optional<Hit> face_hit_by_division(const Instance<Shape>& in
   const double v = ray.direction[axis];
   const double c = m.kind() == TransformKind::translation ? m.world_from_object()(axis, 3) : 0.0;  // M's translation
   const DoubleDouble shifted = two_sum(c, -ray.origin[axis]);
-  const DoubleDouble numerator = two_sum(shifted.hi, found.side * found.height);
-  // The reciprocal is taken beside t₀, not divided after it: two independent divisions
-  // (rayform bench, interleaved: the plane's translation row 14.9 → 14.3 ns, the disk's 17.7 → 16.9).
-  const double t0 = numerator.hi / v, reciprocal = 1 / v;
+  const DoubleDouble numerator =
+      k_offset_faces<Shape> ? two_sum(shifted.hi, found.side * found.height) : DoubleDouble{shifted.hi, 0.0};
+  // t₀ from the fast kernel rather than a second division (rayform bench, interleaved: the
+  // plane's translation query 6.5–6.6 → 6.3–6.4 ns).
+  const double t0 = found.hit.t;
   const double remainder = std::fma(-t0, v, numerator.hi);
-  const double t = t0 + (remainder + (numerator.lo + shifted.lo)) * reciprocal;
+  const double t = t0 + (remainder + (numerator.lo + shifted.lo)) / v;
   if (!in_interval(ray, t)) return fast_answer(instance, ray);
   const Eigen::Matrix4d& f = m.world_from_object();
   Eigen::Vector3d object_point;
@@ -652,9 +659,6 @@ inline constexpr int k_face_axes =
 /// for the others.
 template <class Shape>
 using FacePlanes = std::array<FacePlane, k_face_axes<Shape>>;
-/// Whether a shape's faces lie off its centre (all but the plane's and the disk's z = 0).
-template <class Shape>
-inline constexpr bool k_offset_faces = !std::is_same_v<Shape, Plane> && !std::is_same_v<Shape, Disk>;
 template <class Shape>
 FacePlanes<Shape> face_planes(const Transform& m) {
   FacePlanes<Shape> planes{};

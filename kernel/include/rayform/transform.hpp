@@ -40,8 +40,10 @@ inline constexpr double k_orthogonality_tolerance = 16 * unit_roundoff<double>;
 
 /// An affine map from object space to world space, stored with its inverse so that no query ever
 /// inverts a matrix. Builders compute the inverse in closed form (Tr⁻¹ = Tr(−x), Sc⁻¹ = Sc(1/x),
-/// R⁻¹ = Rᵀ); composition multiplies both in opposite orders. Invariant: both matrices are finite
-/// with bottom row [0,0,0,1].
+/// R⁻¹ = Rᵀ); composition multiplies both in opposite orders. Invariants: both matrices are finite
+/// with bottom row [0,0,0,1]; under the identity and translation kinds the linear parts are I
+/// and the inverse's translation is exactly −c, M's negated (the accurate mode's face hits rely
+/// on it: intersect_accurate's face_hit_by_division).
 class Transform {
  public:
   using Matrix = Eigen::Matrix4d;
@@ -85,7 +87,11 @@ class Transform {
 
  private:
   Transform(const Matrix& forward, const Matrix& inverse, TransformKind kind)
-      : forward_(forward), inverse_(inverse), kind_(kind) {}
+      : forward_(forward), inverse_(inverse), kind_(kind) {
+    // Already so for every builder and composition (products with 0 and 1 are exact, and
+    // fl(−a − b) = −fl(a + b)); set here so that it holds by construction.
+    if (kind == TransformKind::translation) inverse_.topRightCorner<3, 1>() = -forward_.topRightCorner<3, 1>();
+  }
   static Transform rotation(int axis, double cosine, double sine);
 
   Matrix forward_ = Matrix::Identity();
