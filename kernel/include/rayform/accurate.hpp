@@ -557,6 +557,10 @@ RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray,
   return two_sum(y0, correction);
 }
 
+/// Whether every part of a shape is a face (the plane, the disk and the box).
+template <class Shape>
+inline constexpr bool k_faces_only =
+    std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk> || std::is_same_v<Shape, Box>;
 /// Whether a shape's faces lie off its centre (all but the plane's and the disk's z = 0).
 template <class Shape>
 inline constexpr bool k_offset_faces = !std::is_same_v<Shape, Plane> && !std::is_same_v<Shape, Disk>;
@@ -948,12 +952,31 @@ PreparedParts<Shape> prepared_parts(const Transform& m) {
   return parts;
 }
 
+/// A fast hit `found` on a curved part (the sphere, the sides of the cylinder and the cone)
+/// or a mesh's triangle, made accurate: the sphere's world-space quadric under rigid and
+/// similarity transforms (world_sphere_hit), else refined_hit.
+template <class Shape>
+RAYFORM_INLINE std::optional<Hit> curved_hit(const Instance<Shape>& instance, const PreparedParts<Shape>* prepared,
+                                                const Ray& ray, const Ray& r, const PartHit& found) {
+  const Transform& m = instance.world_from_object;
+  if constexpr (std::is_same_v<Shape, Sphere>) {
+    if (m.kind() == TransformKind::rigid || m.kind() == TransformKind::similarity) {
+      const WorldSphere sphere = prepared ? prepared->sphere : world_sphere(m);
+      if (sphere.usable) return world_sphere_hit(instance, sphere, ray, found);
+    }
+  }
+  return refined_hit(instance, ray, found, object_point_pair(m, ray, found.hit.t, r),
+                     {r.direction, Eigen::Vector3d::Zero()}, {0, 0}, prepared ? &prepared->inverse : nullptr);
+}
+
 /// intersect_accurate, with the instance's parts prepared or (null) not. One function for
 /// both: with one for each, GCC stopped inlining the disk's intersect into the prepared one,
-/// and its identity query took 18.9 ns against 15.8 (rayform bench, interleaved).
+/// and its identity query took 18.9 ns against 15.8 (rayform bench, interleaved). Inline, the
+/// costly paths out of line (intersect_accurate_far, face_hit_in_world); where it is called
+/// rather than inlined, see accurate_query_call.
 template <class Shape>
-std::optional<Hit> accurate_query(const Instance<Shape>& instance, const PreparedParts<Shape>* prepared,
-                                  const Ray& ray) {
+RAYFORM_INLINE std::optional<Hit> accurate_query(const Instance<Shape>& instance,
+                                                 const PreparedParts<Shape>* prepared, const Ray& ray) {
   const Transform& m = instance.world_from_object;
   const bool linear = m.kind() != TransformKind::identity && m.kind() != TransformKind::translation;
   const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
@@ -963,27 +986,42 @@ std::optional<Hit> accurate_query(const Instance<Shape>& instance, const Prepare
   }
   const std::optional<detail::PartHit> found = detail::part_hit(instance.shape, r);
   if (!found) return std::nullopt;
-  if (found->kind == detail::PartKind::face && linear) {
+  if constexpr (!k_faces_only<Shape>) {
+    if (found->kind != detail::PartKind::face) return curved_hit(instance, prepared, ray, r, *found);
+  }
+  if (linear) {
     return prepared ? face_hit_in_world(instance, prepared->faces, ray, r, *found)
                   : face_hit_in_world(instance, UnpreparedFaces{}, ray, r, *found);
   }
-  if (found->kind == detail::PartKind::face) {
-    if (m.kind() == TransformKind::identity && found->height == 0) {
-      // The plane's and the disk's t under the identity: (0 − o_z)/v_z of the world ray
-      // itself, one correctly rounded division of exact numbers, so already the double nearest
-      // the exact t.
-      return Hit{found->hit.t, at(ray, found->hit.t), found->hit.normal, found->hit.point};
-    }
-    return detail::face_hit_by_division(instance, ray, *found);
+  if (m.kind() == TransformKind::identity && found->height == 0) {
+    // The plane's and the disk's t under the identity: (0 − o_z)/v_z of the world ray itself,
+    // one correctly rounded division of exact numbers, so already the double nearest the
+    // exact t.
+    return Hit{found->hit.t, at(ray, found->hit.t), found->hit.normal, found->hit.point};
   }
-  if constexpr (std::is_same_v<Shape, Sphere>) {
-    if (m.kind() == TransformKind::rigid || m.kind() == TransformKind::similarity) {
-      const WorldSphere sphere = prepared ? prepared->sphere : world_sphere(m);
-      if (sphere.usable) return world_sphere_hit(instance, sphere, ray, *found);
-    }
+  return detail::face_hit_by_division(instance, ray, *found);
+}
+
+/// accurate_query out of line. The curved shapes', the mesh's and the box's queries are called
+/// so; the plane's and the disk's, whose hits are all faces, are inlined into the caller's loop
+/// (rayform bench, interleaved, median of five: the plane's identity query 4.8 → 4.4 ns, its
+/// translation query 6.1 → 5.6; inlined, the sphere's, the cylinder's and the cone's accurate
+/// queries were 5–10% slower, the box's no faster).
+template <class Shape>
+[[gnu::noinline]] std::optional<Hit> accurate_query_call(const Instance<Shape>& instance,
+                                                         const PreparedParts<Shape>* prepared, const Ray& ray) {
+  return accurate_query(instance, prepared, ray);
+}
+template <class Shape>
+inline constexpr bool k_inline_accurate = std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>;
+template <class Shape>
+RAYFORM_INLINE std::optional<Hit> accurate_dispatch(const Instance<Shape>& instance,
+                                                    const PreparedParts<Shape>* prepared, const Ray& ray) {
+  if constexpr (k_inline_accurate<Shape>) {
+    return accurate_query(instance, prepared, ray);
+  } else {
+    return accurate_query_call(instance, prepared, ray);
   }
-  return detail::refined_hit(instance, ray, *found, detail::object_point_pair(m, ray, found->hit.t, r),
-                             {r.direction, Eigen::Vector3d::Zero()}, {0, 0}, prepared ? &prepared->inverse : nullptr);
 }
 }  // namespace detail
 
@@ -1006,7 +1044,7 @@ std::optional<Hit> accurate_query(const Instance<Shape>& instance, const Prepare
 /// hit.
 template <class Shape>
 std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray& ray) {
-  return detail::accurate_query(instance, static_cast<const detail::PreparedParts<Shape>*>(nullptr), ray);
+  return detail::accurate_dispatch(instance, static_cast<const detail::PreparedParts<Shape>*>(nullptr), ray);
 }
 
 /// An instance prepared for accurate queries: the world-space planes of its shape's faces
@@ -1027,7 +1065,7 @@ AccurateInstance<Shape> prepare_accurate(const Instance<Shape>& instance) {
 }
 template <class Shape>
 std::optional<Hit> intersect_accurate(const AccurateInstance<Shape>& prepared, const Ray& ray) {
-  return detail::accurate_query(prepared.instance, &prepared.parts, ray);
+  return detail::accurate_dispatch(prepared.instance, &prepared.parts, ray);
 }
 
 }  // namespace rayform
