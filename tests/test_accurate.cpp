@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <random>
 #include <string>
 #include <variant>
 #include <vector>
@@ -264,6 +265,51 @@ TEST_CASE("Accurate, faces of a tiny object far from the world origin: a fast t 
     }
     CHECK(hits >= 50);     // coverage only
     CHECK(far_off >= 10);  // coverage only: the division branch ran
+  }
+}
+
+TEST_CASE("Accurate, small objects far from the world origin: Newton steps from a fast t that cancelled",
+          "[accurate][reference]") {
+  // Objects of size 10^-3.5 to 10⁻² placed 10⁴ to 10⁹ from the world origin, under affine
+  // transforms (every fourth a similarity), the ray's origin 3 to 500 sizes away (the near path): the fast object ray
+  // cancels, so its t is off by up to about 10⁻⁵ and the refined point's lo part (the pair is
+  // not renormalised, detail::object_point_pair) by up to that much of the object. Three
+  // things are needed, and each, removed, fails here (measured before the similarities were
+  // added, which then failed too, at 6 ulps, until world_sphere_hit took the same steps): up
+  // to k_newton_steps steps while the last exceeds 2^-32 of t (with two, 41 ulps on a sphere and
+  // 36 on a cylinder whose fast t was off by 2·10⁻⁶); the residual's lo² terms (without, a
+  // sphere normal past its bound); a second step from the renormalised point where lo moves
+  // the slope by more than 2^-26 (without, 5–7 ulps and eleven normals past their bound).
+  // Coverage: the hits whose fast t is more than 2^-40 off.
+  const cases::Evaluator accurate = cases::evaluator("accurate"), fast = cases::evaluator("fast");
+  std::mt19937_64 rng(20261221);
+  std::uniform_real_distribution<double> unit(-1, 1), fraction(0, 1);
+  for (const std::string& shape : cases::shape_names()) {
+    const cases::AnyShape object = cases::suite_cases("benign", shape, 1, 1).front().shape;
+    long hits = 0, far_off = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const double offset = std::pow(10.0, 4 + 5 * fraction(rng));
+      const Eigen::Vector3d c(unit(rng) * offset, unit(rng) * offset, unit(rng) * offset);
+      Eigen::Vector3d scale(std::pow(10.0, -3.5 + 1.5 * fraction(rng)), std::pow(10.0, -3.5 + 1.5 * fraction(rng)),
+                            std::pow(10.0, -3.5 + 1.5 * fraction(rng)));
+      if (i % 4 == 0) scale.setConstant(scale.x());  // a similarity (the sphere's world quadric)
+      const Transform m = Transform::translate(c) * Transform::rotate_z(3 * unit(rng)) *
+                          Transform::rotate_y(3 * unit(rng)) * Transform::rotate_x(3 * unit(rng)) *
+                          Transform::scale(scale);
+      const double size = scale.maxCoeff(), distance = size * (3 + 497 * fraction(rng));
+      const Eigen::Vector3d origin = c + distance * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      const Eigen::Vector3d aim = c + 0.8 * size * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      const cases::Case k{i, object, m, Ray{origin, aim - origin}};
+      CAPTURE(shape, i, m.world_from_object(), k.ray.origin.transpose(), k.ray.direction.transpose());
+      const auto [hit, exact_t] = require_faithful(accurate, k);
+      if (!hit) continue;
+      ++hits;
+      const std::optional<Hit> f_hit = fast(k);
+      if (f_hit && std::abs(f_hit->t - exact_t) > 0x1p-40 * std::abs(exact_t)) ++far_off;
+    }
+    CAPTURE(shape, hits, far_off);
+    CHECK(hits >= 400);     // coverage only: measured 583 (the disk) to 1997 (the plane)
+    CHECK(far_off >= 400);  // coverage only: measured 547 to 1914
   }
 }
 

@@ -136,8 +136,10 @@ inline PartHit face_hit(const ObjectHit<double>& h, int axis, double side, doubl
 }
 
 /// Σ_{i<N} p_i² − 1 for p = p.hi + p.lo, by Dot2: the operations of `evaluate` on q = 1,
-/// b = 0, c = −1, in the same order. The sphere (N = 3) and the cylinder's side (N = 2).
-template <int N>
+/// b = 0, c = −1, in the same order; SecondOrder adds the terms p_lo², for a p that is not
+/// renormalised (object_point_pair's lo may be 10⁻⁷ of hi). The sphere (N = 3) and the
+/// cylinder's side (N = 2).
+template <int N, bool SecondOrder>
 RAYFORM_INLINE double sum_of_squares_minus_one(const Vector3Pair& p) {
   double sum = -1, error = 0;
   for (int i = 0; i < N; ++i) {
@@ -145,24 +147,29 @@ RAYFORM_INLINE double sum_of_squares_minus_one(const Vector3Pair& p) {
     const DoubleDouble square = two_product(ph, ph);
     const DoubleDouble partial = two_sum(sum, square.hi);
     sum = partial.hi;
-    error += partial.lo + (square.lo + 2 * ph * pl);
+    error += partial.lo + (square.lo + (SecondOrder ? (2 * ph + pl) * pl : 2 * ph * pl));
   }
   return sum + error;
 }
 
 /// The cone's side x² + y² − w² with w = (1 − z)/2 for p = p.hi + p.lo, by Dot2: 1 − z_hi
 /// exactly by TwoSum, so w = w_hi + w_lo with w_hi exact and w_lo rounded once from a term of
-/// about u·|w|; the three squares by TwoProd, their hi parts summed by TwoSum, every error and
-/// the first-order terms in the lo parts gathered. Within the bound of `evaluate` (the general
-/// quadric's form of the same function took one more TwoProd and TwoSum, for b_z·z).
+/// about u·|w| (or u of p_lo.z); the three squares by TwoProd, their hi parts summed by TwoSum,
+/// every error and the first-order terms in the lo parts (SecondOrder: the second-order ones
+/// too, as for sum_of_squares_minus_one), gathered. Within the bound of `evaluate`
+/// (the general quadric's form of the same function took one more TwoProd and TwoSum, for
+/// b_z·z).
+template <bool SecondOrder>
 RAYFORM_INLINE double cone_side_residual(const Vector3Pair& p) {
   const DoubleDouble rest = two_sum(1.0, -p.hi.z());
   const double w = rest.hi / 2, w_lo = (rest.lo - p.lo.z()) / 2;
   const DoubleDouble xx = two_product(p.hi.x(), p.hi.x()), yy = two_product(p.hi.y(), p.hi.y()),
                      ww = two_product(w, w);
   const DoubleDouble first = two_sum(xx.hi, yy.hi), sum = two_sum(first.hi, -ww.hi);
-  const double error = (first.lo + sum.lo) + ((xx.lo + yy.lo) - ww.lo) +
-                       2 * ((p.hi.x() * p.lo.x() + p.hi.y() * p.lo.y()) - w * w_lo);
+  const double lower =
+      SecondOrder ? ((2 * p.hi.x() + p.lo.x()) * p.lo.x() + (2 * p.hi.y() + p.lo.y()) * p.lo.y()) - (2 * w + w_lo) * w_lo
+                  : 2 * ((p.hi.x() * p.lo.x() + p.hi.y() * p.lo.y()) - w * w_lo);
+  const double error = (first.lo + sum.lo) + ((xx.lo + yy.lo) - ww.lo) + lower;
   return sum.hi + error;
 }
 
@@ -207,12 +214,14 @@ RAYFORM_INLINE auto general_part(const Shape& shape, const PartHit& h) {
 
 /// The hit part's implicit function at p (pairs), by Dot2, within the bound of `evaluate`. A
 /// face's side·p_axis − height is one exact TwoSum (side = ±1 makes the product exact).
-template <class General>
+/// SecondOrder: with the terms in p_lo², for a p not renormalised (|p_lo| up to about 10⁻⁷ of
+/// |p_hi|; a face's and a triangle's functions are linear and have none).
+template <bool SecondOrder, class General>
 RAYFORM_INLINE double residual(const General& general, const PartHit& h, const Vector3Pair& p) {
   switch (h.kind) {
-    case PartKind::sphere: return sum_of_squares_minus_one<3>(p);
-    case PartKind::cylinder_side: return sum_of_squares_minus_one<2>(p);
-    case PartKind::cone_side: return cone_side_residual(p);
+    case PartKind::sphere: return sum_of_squares_minus_one<3, SecondOrder>(p);
+    case PartKind::cylinder_side: return sum_of_squares_minus_one<2, SecondOrder>(p);
+    case PartKind::cone_side: return cone_side_residual<SecondOrder>(p);
     case PartKind::face: {
       const DoubleDouble d = two_sum(h.side * p.hi[h.axis], -h.height);
       return d.hi + (d.lo + h.side * p.lo[h.axis]);
@@ -387,15 +396,22 @@ inline InverseTranspose inverse_transpose(const Transform& m) {
   return it;
 }
 
+/// At most this many Newton steps (refined_hit): each past the first runs only while the last
+/// moved s by more than 2^-32 of it, and from a fast t off by e the errors go as e_{k+1} =
+/// C·e_k² (relative, C ≤ 512: see refined_hit), so four take e = 10⁻⁵ to below 2^-55.
+inline constexpr int k_newton_steps = 4;
+
 /// The Newton steps and the answer, for a fast hit `found` at object point `p` (pairs) on a
 /// line of object direction `direction`, at line parameter s0 = found.hit.t measured from a
 /// point `shift` (a pair) along the world ray. One Newton step on the part's implicit
-/// function, by Dot2 along the line, and a second when the first moved s by more than 2^-32
-/// of it; then t = shift + s rounded once. The normal is the part's gradient at the refined point, taken
-/// to the world by the inverse transpose (solved against Aᵀ with refinement for affine
+/// function, by Dot2 along the line, and more (up to k_newton_steps) while the last moved s by
+/// more than 2^-32 of it; then t = shift + s rounded once. Unnormalised: p is a pair whose lo
+/// may be far from u of hi (object_point_pair's under linear transforms; see slope_off). The
+/// normal is the part's gradient at the refined point, taken to the world by the inverse
+/// transpose (inverse_transpose, or a solve against Aᵀ with refinement for sheared affine
 /// transforms). Should the refined t leave (t_min, t_max) (a hit within rounding of a bound),
 /// the fast answer is returned instead.
-template <class Shape>
+template <bool Unnormalised, class Shape>
 RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, const Ray& ray, const PartHit& found,
                                               Vector3Pair p, const Vector3Pair& direction, DoubleDouble shift,
                                               const InverseTranspose* prepared_inverse = nullptr) {
@@ -403,14 +419,25 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   const Eigen::Vector3d& v = direction.hi;
   const double s0 = found.hit.t;
   const auto general = general_part(instance.shape, found);
+  double slope = 0;
   const auto newton_step = [&]() RAYFORM_INLINE_LAMBDA {
     // The reciprocal of the slope first: it does not wait for the residual's longer chain,
     // and the product's extra rounding is u of a step of a few ulps.
-    const double reciprocal = 1 / dot3(part_gradient(general, found, p.hi), v);
-    const double delta = residual(general, found, p) * reciprocal;
+    slope = dot3(part_gradient(general, found, p.hi), v);
+    const double reciprocal = 1 / slope;
+    const double value = residual<Unnormalised>(general, found, p);
+    const double delta = value * reciprocal;
     return std::isfinite(delta) ? delta : 0.0;  // a tangent line or the cone's apex: keep s
   };
   double delta = newton_step();
+  // An Unnormalised p (object_point_pair's, under linear transforms) had its slope taken at
+  // p_hi, which may be off by p_lo (10⁻⁷ of the object's size when the fast object ray
+  // cancelled): when that moves the slope by more than 2^-26 of it, a second step from the
+  // renormalised point, as for a large step. Otherwise δ's relative error from it is below
+  // 2^-26, so the error left by a step below 2^-32·|s0| is below 2^-58·|s0|.
+  const bool slope_off =
+      Unnormalised && !(std::abs(dot3(part_gradient(general, found, Eigen::Vector3d(p.hi + p.lo)), v) - slope) <=
+                        0x1p-26 * std::abs(slope));
   double correction = delta;  // s = s0 − correction, kept unevaluated
   // Along the line the part's function is a quadratic F(s), so after a step δ the error left
   // is about C·(δ/s0)²·|s0| with C = |s0·F''/(2F')| (for the sphere, the object-space distance
@@ -427,12 +454,18 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   // --cases 7000 --seed 5`: α near 0, a first step of 0.32, 10% of t, a second of −0.16, and t 3.6·10¹⁴ ulps off where
   // the fast t is 4.5·10⁷). From outside both roots the steps go the same way, and near a
   // root |δ₂| ≈ C·δ₁²/|s0| is far below 0.45·|δ₁|: neither is affected.
-  if (std::abs(delta) > 0x1p-32 * std::abs(s0)) {
-    const double first = delta;
-    p = add_scaled(p, -delta, direction);
-    delta = newton_step();
-    if (delta * first < 0 && std::abs(delta) > 0.45 * std::abs(first)) return fast_answer(instance, ray);
-    correction += delta;
+  if (std::abs(delta) > 0x1p-32 * std::abs(s0) || slope_off) {
+    // The further steps nested, so that the common path keeps its one test (written as one
+    // loop from the first step, the sphere's accurate rows were 2–12% slower: rayform bench).
+    for (int step = 1; step < k_newton_steps; ++step) {
+      const double first = delta;
+      p = add_scaled(p, -delta, direction);
+      if constexpr (Unnormalised) p = renormalised(p);
+      delta = newton_step();
+      if (delta * first < 0 && std::abs(delta) > 0.45 * std::abs(first)) return fast_answer(instance, ray);
+      correction += delta;
+      if (!(std::abs(delta) > 0x1p-32 * std::abs(s0))) break;
+    }
   }
   double t = s0 - correction;
   if (shift.hi != 0) {
@@ -509,8 +542,8 @@ template <class Shape>
   const Ray local{origin.hi, v, ray.t_min - shift.hi, ray.t_max - shift.hi};
   const std::optional<PartHit> found = part_hit(instance.shape, local);
   if (!found) return std::nullopt;
-  return refined_hit(instance, ray, *found, renormalised(add_scaled(origin, found->hit.t, r.direction)), r.direction,
-                     shift);
+  return refined_hit<false>(instance, ray, *found, renormalised(add_scaled(origin, found->hit.t, r.direction)),
+                            r.direction, shift);
 }
 
 /// The object point A⁻¹·((o − c) + t·d) of the world ray's point at t, as pairs. Identity and
@@ -525,7 +558,10 @@ template <class Shape>
 /// u·(‖X‖·‖o‖ + ‖x_c‖) + κ·u·|t·ṽ| (large against the object when both the origin and the
 /// object are far from the world's origin: 10⁻⁷ of a 10⁻³ object 10⁶ away), so y is within
 /// about u² of that scale. One sum instead of forming the world point as a pair and then
-/// solving (measured in `rayform bench`, see docs/performance.md).
+/// solving (measured in `rayform bench`, see docs/performance.md). Under linear transforms the
+/// pair is (y₀, X·r), not renormalised: the part's residual takes lo² into account
+/// (sum_of_squares_minus_one) and the first slope is taken at y₀, within |X·r| of y, so the
+/// Newton step does not wait for a TwoSum (rayform bench: see the CHANGELOG).
 RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray, double t, const Ray& object_ray) {
   if (m.kind() == TransformKind::identity) return add_scaled(ray.origin, t, ray.direction);
   const Eigen::Matrix4d& f = m.world_from_object();
@@ -550,11 +586,11 @@ RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray,
   const Eigen::Matrix4d& x = m.object_from_world();
   Eigen::Vector3d correction;
   for (int i = 0; i < 3; ++i) correction[i] = (x(i, 0) * residual[0] + x(i, 1) * residual[1]) + x(i, 2) * residual[2];
-  // Renormalised: the correction is y₀'s error, which is not small when the fast object ray
-  // cancelled (a world origin 10⁶ from a 10⁻³ object: 10⁻⁷ of the object's size), and the
-  // Newton step needs hi within u of the point (its slope is taken at hi, and the residual's
-  // Dot2 drops lo²).
-  return two_sum(y0, correction);
+  // Not renormalised, though the correction, y₀'s error, is not small when the fast object ray
+  // cancelled (a world origin 10⁶ from a 10⁻³ object: 10⁻⁷ of the object's size): refined_hit's
+  // residual keeps the lo² terms, and where lo moves the slope taken at y₀ by more than 2^-26
+  // of it, refined_hit steps again from the renormalised point.
+  return {y0, correction};
 }
 
 /// Whether every part of a shape is a face (the plane, the disk and the box).
@@ -850,12 +886,15 @@ RAYFORM_INLINE std::optional<Hit> world_sphere_hit(const Instance<Shape>& instan
   };
   double delta = newton_step();
   double correction = delta;
-  if (std::abs(delta) > 0x1p-32 * std::abs(s0)) {  // refined_hit's second step and its test
-    const double first = delta;
-    w = add_scaled(w, -delta, d);
-    delta = newton_step();
-    if (delta * first < 0 && std::abs(delta) > 0.45 * std::abs(first)) return fast_answer(instance, ray);
-    correction += delta;
+  if (std::abs(delta) > 0x1p-32 * std::abs(s0)) {  // refined_hit's further steps and their test
+    for (int step = 1; step < k_newton_steps; ++step) {
+      const double first = delta;
+      w = add_scaled(w, -delta, d);
+      delta = newton_step();
+      if (delta * first < 0 && std::abs(delta) > 0.45 * std::abs(first)) return fast_answer(instance, ray);
+      correction += delta;
+      if (!(std::abs(delta) > 0x1p-32 * std::abs(s0))) break;
+    }
   }
   const double t = s0 - correction;
   if (!in_interval(ray, t)) return fast_answer(instance, ray);
@@ -921,8 +960,8 @@ template <class Shape, class Faces>
     }
   }();
   if (!crossing) {
-    return refined_hit(instance, ray, found, object_point_pair(m, ray, found.hit.t, r),
-                       {r.direction, Eigen::Vector3d::Zero()}, {0, 0});
+    return refined_hit<true>(instance, ray, found, object_point_pair(m, ray, found.hit.t, r),
+                             {r.direction, Eigen::Vector3d::Zero()}, {0, 0});
   }
   if (!in_interval(ray, crossing->t)) return fast_answer(instance, ray);
   Eigen::Vector3d object_point = at(r, crossing->t);
@@ -965,8 +1004,12 @@ RAYFORM_INLINE std::optional<Hit> curved_hit(const Instance<Shape>& instance, co
       if (sphere.usable) return world_sphere_hit(instance, sphere, ray, found);
     }
   }
-  return refined_hit(instance, ray, found, object_point_pair(m, ray, found.hit.t, r),
-                     {r.direction, Eigen::Vector3d::Zero()}, {0, 0}, prepared ? &prepared->inverse : nullptr);
+  const Vector3Pair direction{r.direction, Eigen::Vector3d::Zero()};
+  if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
+    return refined_hit<false>(instance, ray, found, object_point_pair(m, ray, found.hit.t, r), direction, {0, 0});
+  }
+  return refined_hit<true>(instance, ray, found, object_point_pair(m, ray, found.hit.t, r), direction, {0, 0},
+                           prepared ? &prepared->inverse : nullptr);
 }
 
 /// intersect_accurate, with the instance's parts prepared or (null) not. One function for
