@@ -271,9 +271,10 @@ TEST_CASE("Accurate, faces of a tiny object far from the world origin: a fast t 
 TEST_CASE("Accurate, small objects far from the world origin: Newton steps from a fast t that cancelled",
           "[accurate][reference]") {
   // Objects of size 10^-3.5 to 10⁻² placed 10⁴ to 10⁹ from the world origin, under affine
-  // transforms (every fourth a similarity), the ray's origin 3 to 500 sizes away (the near path): the fast object ray
-  // cancels, so its t is off by up to about 10⁻⁵ and the refined point's lo part (the pair is
-  // not renormalised, detail::object_point_pair) by up to that much of the object. Three
+  // transforms (every fourth a similarity), the ray's origin 3 to 500 sizes away (the near
+  // path): the fast object ray cancels, so its t is off by up to about 10⁻⁵ and the refined
+  // point's lo part (the pair is not renormalised, detail::object_point_pair) by up to that
+  // much of the object. Three
   // things are needed, and each, removed, fails here (measured before the similarities were
   // added, which then failed too, at 6 ulps, until world_sphere_hit took the same steps): up
   // to k_newton_steps steps while the last exceeds 2^-32 of t (with two, 41 ulps on a sphere and

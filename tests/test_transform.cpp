@@ -60,7 +60,9 @@ TEST_CASE("Transform, translation kinds keep the inverse's translation exactly �
   // The accurate mode's face hits under translations take the fast kernel's t as fl(N_hi/v),
   // which holds only if the object origin o + x rounds as −fl(c − o): x = −c exactly. Sums of
   // translations of mixed magnitudes round, in both matrices; composed with builders that give
-  // the identity kind (a full turn, unit scales), given as a matrix and inverted.
+  // the identity kind (a full turn, unit scales), given as a matrix and inverted. Transform's
+  // constructor sets it for the translation kind, so this checks that these all come out as
+  // that kind, with identity linear parts, and that the setting holds.
   std::mt19937_64 rng(20261221);
   std::uniform_real_distribution<double> unit(-1, 1);
   std::uniform_int_distribution<int> exponent(-30, 30);
