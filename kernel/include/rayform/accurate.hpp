@@ -608,8 +608,8 @@ inline constexpr bool k_offset_faces = !std::is_same_v<Shape, Plane> && !std::is
 /// kernel's t is already t₀ = fl(N_hi/v_axis): it divides fl(side·height − o'_axis) by v_axis,
 /// and o'_axis = fl(o_axis + (−c_axis)) = −fl(c_axis − o_axis), the inverse's translation being
 /// −c exactly for these kinds (Transform's invariant), so its numerator is N_hi. The division's
-/// remainder N_hi − t₀·v_axis is then exact by one FMA, and t = t₀ + (remainder + N_lo)/v_axis,
-/// whose correction (at most about an ulp of t₀) carries a relative error of 2u: t is rounded
+/// remainder N_hi − t₀·v_axis is then exact by one FMA, and t = t₀ + (remainder + N_lo)·(1/v_axis),
+/// whose correction (at most about an ulp of t₀) carries a relative error of 3u: t is rounded
 /// once from within u² of the exact t, faithful, and correctly rounded but for near-ties. No
 /// Newton step, no pairs for the point. Should t leave (t_min, t_max), the fast answer.
 template <class Shape>
@@ -626,7 +626,10 @@ RAYFORM_INLINE std::optional<Hit> face_hit_by_division(const Instance<Shape>& in
   // plane's translation query 6.5–6.6 → 6.3–6.4 ns).
   const double t0 = found.hit.t;
   const double remainder = std::fma(-t0, v, numerator.hi);
-  const double t = t0 + (remainder + (numerator.lo + shifted.lo)) / v;
+  // The reciprocal rather than a division by v: it does not wait for t₀, so the hit's chain
+  // ends in a product (one rounding more on a correction of an ulp; rayform bench, pinned:
+  // the plane's translation row 1.92–1.96× → 1.80–1.84× fast).
+  const double t = t0 + (remainder + (numerator.lo + shifted.lo)) * (1 / v);
   if (!in_interval(ray, t)) return fast_answer(instance, ray);
   const Eigen::Matrix4d& f = m.world_from_object();
   Eigen::Vector3d object_point;
