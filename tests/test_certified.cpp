@@ -233,6 +233,74 @@ TEST_CASE("Certified, the disk's rim test carries the error of the object ray", 
   CHECK(n.misses > 100);
 }
 
+TEST_CASE("Certified, the plane's and the disk's identity and translation path: right decisions near t_min, t_max and the rim",
+          "[certified][reference]") {
+  // detail::certified_axis_crossing alone, on rays built to land within a few ulps of what it
+  // must decide: t* within 2^-52·k (|k| ≤ 4) of t_min or t_max, origins from 2^-60 to 2^16
+  // from the surface, points within 2^-30 to 2^-52 (relative) of the disk's rim, under the
+  // identity and under translations of mixed magnitude (up to 10⁶, so that o − c rounds).
+  // What it decides must be the reference's, its enclosure must hold, and a decided hit must
+  // be the fast kernel's (t, object point, normal).
+  std::mt19937_64 rng(20261221);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> near_ulps(-4, 4), rim_exponent(30, 52), pick(0, 2);
+  for (const bool disk : {false, true}) {
+    long cases = 0, decided = 0, hits = 0, misses = 0, translated_hits = 0;
+    for (int i = 0; i < 12000; ++i) {
+      const bool translated = i % 2 == 1;
+      const Eigen::Vector3d centre =
+          translated ? cases::drawn_vector([&] { return unit(rng) * std::exp2(20 * unit(rng)); }) : Eigen::Vector3d::Zero();
+      const Transform m = translated ? Transform::translate(centre) : Transform();
+      Eigen::Vector2d on;
+      if (disk && i % 3 != 0) {
+        const double along_y = unit(rng);
+        on = Eigen::Vector2d(unit(rng), along_y).normalized() * (1 + std::ldexp(unit(rng), -rim_exponent(rng)));
+      } else {
+        const double y = unit(rng);
+        on = Eigen::Vector2d(unit(rng), y) * 1.5;
+      }
+      const Eigen::Vector3d target = (m.world_from_object() * Eigen::Vector4d(on.x(), on.y(), 0, 1)).head<3>();
+      const Eigen::Vector3d d = cases::drawn_vector([&] { return unit(rng); }).normalized();
+      const double distance = std::exp2(-60 + 76 * (unit(rng) + 1) / 2);
+      Ray ray{target - distance * d, d};
+      const int bound = pick(rng);
+      if (bound == 1) ray.t_max = distance * (1 + near_ulps(rng) * 0x1p-52);
+      if (bound == 2) ray.t_min = distance * (1 + near_ulps(rng) * 0x1p-52);
+      const cases::Case c{nlohmann::json(i), disk ? cases::AnyShape(Disk{}) : cases::AnyShape(Plane{}), m, ray};
+      CAPTURE(disk, i, centre.transpose(), ray.origin.transpose(), ray.direction.transpose(), ray.t_min, ray.t_max);
+      ++cases;
+      CertifiedAnswer a;
+      const bool done = disk ? detail::certified_axis_crossing<true>(m, ray, a) : detail::certified_axis_crossing<false>(m, ray, a);
+      if (!done) continue;
+      ++decided;
+      const auto exact = cases::exact_answer(c);
+      REQUIRE(a.hit.has_value() == exact.hit.has_value());
+      if (!exact.hit) {
+        ++misses;
+        continue;
+      }
+      ++hits;
+      if (translated) ++translated_hits;
+      REQUIRE(a.t_lo <= exact.hit->t_floor);
+      REQUIRE(a.t_hi >= exact.hit->t_ceil);
+      const std::optional<Hit> fast =
+          disk ? intersect(Instance{Disk{}, m}, ray) : intersect(Instance{Plane{}, m}, ray);
+      REQUIRE(fast.has_value());
+      REQUIRE(fast->t == a.hit->t);
+      REQUIRE(fast->object_point == a.hit->object_point);
+      REQUIRE(fast->normal == a.hit->normal);
+    }
+    // Coverage: most cases decided here, both outcomes, hits under translation; and some left
+    // to the static filter (a bound that decided everything would be suspect on these rays).
+    CAPTURE(disk, cases, decided, hits, misses, translated_hits);
+    CHECK(decided > cases / 2);
+    CHECK(decided < cases);
+    CHECK(hits > 1000);
+    CHECK(misses > 1000);
+    CHECK(translated_hits > 500);
+  }
+}
+
 TEST_CASE("Certified, the box's, cylinder's and cone's static filters: right decisions, enclosures that hold",
           "[certified][reference]") {
   // The counts only check coverage (decided on 8 families x 1000 cases: box 5627, cylinder

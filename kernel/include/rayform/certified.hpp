@@ -280,6 +280,60 @@ RAYFORM_INLINE Eigen::Vector3d certified_world_normal(const Transform& m, const 
 }
 }  // namespace detail
 
+namespace detail {
+/// The plane and the disk under an identity or translation transform, decided on the fast
+/// kernel's own arithmetic with a few bounds, before the static filter (which would first
+/// form the object ray's radii from the prepared bound, and return its result through
+/// memory: rayform bench, see the CHANGELOG). The exact object ray is (o* = o − c, v), v the
+/// world direction, exactly the kernel's; the kernel's origin õ = fl(o + x) with x = −c
+/// exactly (Transform's invariant for these kinds) is within u·|õ_i|/(1 − u) of o*_i in each
+/// component (0 under the identity). With u = 2^-53 and the static filters' `tiny` and
+/// `safety` (static_filter.hpp):
+/// - t: the exact t* = N/v_z with N = c_z − o_z, and õ_z = −N_hi, N_hi = fl(N), so the kernel's
+///   t̃ = fl(N_hi/v_z) is within u·|N_hi/v_z| (or 2^-1075) of N_hi/v_z, and |N − N_hi| ≤
+///   u·|N_hi|: |t̃ − t*| ≤ E = safety·(2u·|t̃| + tiny) (the static filter's E under the
+///   identity, twice what it needs there; under translation narrower than the filter's). Then t*
+///   against (t_min, t_max) as `place` decides. v_z = 0 is the kernel's miss (parallel, or in
+///   the plane), as in the static filter.
+/// - the disk's rim: the kernel's point p̃_i = fl(õ_i + t̃·v_i) (one rounding or two) is within
+///   E_i = safety·(r_i + E·|v_i| + u·(|t̃·v_i| + |p̃_i|) + tiny) of p*_i = o*_i + t*·v_i, r_i the
+///   origin's bound above; so p̃_x² + p̃_y² − 1 (computed) is within Σ(2|p̃_i| + E_i)·E_i +
+///   3u·(p̃_x² + p̃_y² + 1) + tiny of p*_x² + p*_y² − 1 (the squares', the sum's and the
+///   difference's roundings), and the exact point is inside the closed disk when the computed
+///   value is below minus that, outside when above.
+/// NaN, ∞, and a t̃ or rim too close to call go on to the static filter: false.
+template <bool Disk>
+RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, CertifiedAnswer& answer) {
+  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
+  const Eigen::Vector3d& v = r.direction;
+  if (v.z() == 0) return true;  // a miss
+  const double t = plane_crossing(r, 0.0);
+  const double e = safety * (2 * u * std::abs(t) + tiny);
+  const Placement placement = place(t, e, r);
+  if (placement == Placement::outside) return true;
+  if (placement != Placement::inside || !std::isfinite(t)) return false;
+  const Eigen::Vector3d p = point_on_plane(r, t, 0.0);
+  if constexpr (Disk) {
+    const double origin = m.kind() == TransformKind::identity ? 0.0 : u;
+    const auto bound = [&](int i) RAYFORM_INLINE_LAMBDA {
+      return safety * (origin * std::abs(r.origin[i]) + e * std::abs(v[i]) + u * (std::abs(t * v[i]) + std::abs(p[i])) + tiny);
+    };
+    const double ex = bound(0), ey = bound(1);
+    const double squares = p.x() * p.x() + p.y() * p.y();
+    const double side = squares - 1;
+    const double e_side =
+        safety * ((2 * std::abs(p.x()) + ex) * ex + (2 * std::abs(p.y()) + ey) * ey + 3 * u * (squares + 1) + tiny);
+    if (side > e_side) return true;  // outside the rim: a miss
+    if (!(side < -e_side)) return false;
+  }
+  answer.t_lo = down(t - e);
+  answer.t_hi = up(t + e);
+  answer.hit = Hit{t, at(ray, t), Eigen::Vector3d::UnitZ(), p};
+  return true;
+}
+}  // namespace detail
+
 /// Certified mode, world space. First, for every primitive, a static filter
 /// (static_filter.hpp): the fast kernel's doubles and a derived bound on each quantity a
 /// decision needs; when it decides, the answer is the fast kernel's hit with that bound as
@@ -297,6 +351,12 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
   // First the static filter: the fast kernel's doubles and a bound; balls only when it
   // cannot decide. Inline, like the fast kernel's query, since most rays end here.
   const Transform& m = prepared.instance.world_from_object;
+  if constexpr (std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {
+    if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
+      CertifiedAnswer answer;
+      if (detail::certified_axis_crossing<std::is_same_v<Shape, Disk>>(m, ray, answer)) return answer;
+    }
+  }
   if (prepared.bound.valid) {
     const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
     const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound);
