@@ -301,6 +301,63 @@ TEST_CASE("Certified, the plane's and the disk's identity and translation path: 
   }
 }
 
+TEST_CASE("Certified, the box under identity and translation: the filter's own radius, right decisions",
+          "[certified][reference]") {
+  // detail::certified_unrotated alone, whose radius is u·‖õ‖∞ from the kernel's own object
+  // origin rather than the prepared bound's. The object-space rays of every family's box cases
+  // (grazing edges and corners, starting on faces, far, axis-aligned), placed in the world by
+  // translations of mixed magnitude (up to 2^20, so that o − c rounds) or the identity, with
+  // t_min or t_max within a few ulps of the fast t on a third of them. What it decides must be
+  // the reference's, its enclosure must hold, a decided hit must be the fast kernel's.
+  std::mt19937_64 rng(20261222);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> near_ulps(-3, 3), pick(0, 2);
+  long cases = 0, decided = 0, hits = 0, misses = 0, translated_decided = 0;
+  for (const std::string& family : cases::suite_names()) {
+    int i = 0;
+    for (const cases::Case& source : cases::suite_cases(family, "box", 1500, 20261222)) {
+      const Ray object_ray = to_object_space(source.transform, source.ray);
+      const bool translated = i++ % 2 == 1;
+      const Eigen::Vector3d centre =
+          translated ? cases::drawn_vector([&] { return unit(rng) * std::exp2(20 * unit(rng)); }) : Eigen::Vector3d::Zero();
+      const Transform m = translated ? Transform::translate(centre) : Transform();
+      Ray ray{object_ray.origin + centre, object_ray.direction, object_ray.t_min, object_ray.t_max};
+      const std::optional<double> t = intersect_t(Instance{Box{}, m}, ray);
+      const int bound = pick(rng);
+      if (t && bound == 1) ray.t_max = *t * (1 + near_ulps(rng) * 0x1p-52);
+      if (t && bound == 2) ray.t_min = *t * (1 + near_ulps(rng) * 0x1p-52);
+      const cases::Case c{source.id, Box{}, m, ray};
+      CAPTURE(family, c.id, centre.transpose(), ray.origin.transpose(), ray.direction.transpose(), ray.t_min, ray.t_max);
+      ++cases;
+      CertifiedAnswer a;
+      if (!detail::certified_unrotated(Instance{Box{}, m}, ray, a)) continue;
+      ++decided;
+      if (translated) ++translated_decided;
+      const auto exact = cases::exact_answer(c);
+      REQUIRE(a.hit.has_value() == exact.hit.has_value());
+      if (!exact.hit) {
+        ++misses;
+        continue;
+      }
+      ++hits;
+      REQUIRE(a.t_lo <= exact.hit->t_floor);
+      REQUIRE(a.t_hi >= exact.hit->t_ceil);
+      const std::optional<Hit> fast = intersect(Instance{Box{}, m}, ray);
+      REQUIRE(fast.has_value());
+      REQUIRE(fast->t == a.hit->t);
+      REQUIRE(fast->object_point == a.hit->object_point);
+      REQUIRE(fast->normal == a.hit->normal);
+    }
+  }
+  // Coverage: most decided, both outcomes, translated cases among them, and some left over.
+  CAPTURE(cases, decided, hits, misses, translated_decided);
+  CHECK(decided > cases / 2);
+  CHECK(decided < cases);
+  CHECK(hits > 1000);
+  CHECK(misses > 1000);
+  CHECK(translated_decided > cases / 4);
+}
+
 TEST_CASE("Certified, the box's, cylinder's and cone's static filters: right decisions, enclosures that hold",
           "[certified][reference]") {
   // The counts only check coverage (decided on 8 families x 1000 cases: box 5627, cylinder

@@ -334,6 +334,43 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
 }
 }  // namespace detail
 
+namespace detail {
+/// The static filter under an identity or translation transform, with radii of its own rather
+/// than the prepared bound's: the exact object ray is (o − c, v), v the world direction and the
+/// kernel's own (r_v = 0), and the kernel's origin õ = fl(o + x), x = −c exactly (Transform's
+/// invariant), is within u·|õ_i|/(1 − u) ≤ r_o = safety·u·‖õ‖∞ of o − c in every component
+/// (r_o = 0 under the identity). So no norm of the world ray, and a decided box hit's normal
+/// is its object normal ±e_i, already the world's unit normal. False: undecided.
+template <class Shape>
+RAYFORM_INLINE bool certified_unrotated(const Instance<Shape>& instance, const Ray& ray, CertifiedAnswer& answer) {
+  const Transform& m = instance.world_from_object;
+  const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
+  const double ro =
+      m.kind() == TransformKind::identity ? 0.0 : k_filter_safety * k_filter_u * r.origin.cwiseAbs().maxCoeff();
+  StaticFilter f;
+  f = static_filter(instance.shape, r, ro, 0.0);
+  if (f.outcome == StaticFilter::Outcome::miss) return true;
+  if (f.outcome != StaticFilter::Outcome::hit) return false;
+  answer.t_lo = down(f.t - f.error);
+  answer.t_hi = up(f.t + f.error);
+  if constexpr (std::is_same_v<Shape, Box>) {
+    answer.hit = Hit{f.t, at(ray, f.t), f.normal, f.point};
+  } else {
+    answer.hit = Hit{f.t, at(ray, f.t), certified_world_normal<Shape>(m, f.normal), f.point};
+  }
+  return true;
+}
+/// The shapes that take certified_unrotated: the box alone. Measured with `rayform bench
+/// --primitive P`, pinned, two rounds on each vCPU (which ran at different speeds),
+/// certified/fast: the box's identity row 1.71–1.72 → 1.57 and 2.06–2.11 → 1.81–1.85,
+/// translation 1.78–1.82 → 1.68–1.72 and 2.10–2.11 → 1.87–1.90, its other rows within noise;
+/// taken by the sphere as well, its rows did not move; by the cylinder, its rigid row went
+/// from 1.73–1.79 to 2.45–2.50, and by the cone, all five from 2.10–2.38 to 2.77–3.10 (GCC's
+/// inlining of the larger query, not traced further).
+template <class Shape>
+inline constexpr bool k_certified_unrotated = std::is_same_v<Shape, Box>;
+}  // namespace detail
+
 /// Certified mode, world space. First, for every primitive, a static filter
 /// (static_filter.hpp): the fast kernel's doubles and a derived bound on each quantity a
 /// decision needs; when it decides, the answer is the fast kernel's hit with that bound as
@@ -355,6 +392,12 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
     if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
       CertifiedAnswer answer;
       if (detail::certified_axis_crossing<std::is_same_v<Shape, Disk>>(m, ray, answer)) return answer;
+    }
+  }
+  if constexpr (detail::k_certified_unrotated<Shape>) {
+    if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
+      CertifiedAnswer answer;
+      if (detail::certified_unrotated(prepared.instance, ray, answer)) return answer;
     }
   }
   if (prepared.bound.valid) {
