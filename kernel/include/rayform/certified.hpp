@@ -315,15 +315,18 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
   if (placement != Placement::inside || !std::isfinite(t)) return false;
   const Eigen::Vector3d p = point_on_plane(r, t, 0.0);
   if constexpr (Disk) {
-    const double origin = m.kind() == TransformKind::identity ? 0.0 : u;
-    const auto bound = [&](int i) RAYFORM_INLINE_LAMBDA {
-      return safety * (origin * std::abs(r.origin[i]) + e * std::abs(v[i]) + u * (std::abs(t * v[i]) + std::abs(p[i])) + tiny);
-    };
-    const double ex = bound(0), ey = bound(1);
+    // E_i ≤ E for both i, from the ray's magnitudes (a ≥ |õ_i|, b ≥ |v_i|, which do not wait
+    // for t): |p̃_i| ≤ (|õ_i| + |t̃·v_i|)·(1 + 2u), so E_i ≤ (r + u)·a + (E + 2u·|t̃|)·b + tiny up
+    // to (1 + 3u) factors, r = u or 0. Per component, with |p̃_i| itself, the bound cost 3.8 of
+    // an 11 ns query in a scratch loop.
+    const double a = std::max(std::abs(r.origin.x()), std::abs(r.origin.y()));
+    const double b = std::max(std::abs(v.x()), std::abs(v.y()));
+    const double origin = m.kind() == TransformKind::identity ? u : 2 * u;
+    const double bound = safety * (origin * a + (e + 2 * u * std::abs(t)) * b + tiny);
     const double squares = p.x() * p.x() + p.y() * p.y();
     const double side = squares - 1;
     const double e_side =
-        safety * ((2 * std::abs(p.x()) + ex) * ex + (2 * std::abs(p.y()) + ey) * ey + 3 * u * (squares + 1) + tiny);
+        safety * (2 * bound * (std::abs(p.x()) + std::abs(p.y()) + bound) + 3 * u * (squares + 1) + tiny);
     if (side > e_side) return true;  // outside the rim: a miss
     if (!(side < -e_side)) return false;
   }
