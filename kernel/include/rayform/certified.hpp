@@ -335,9 +335,7 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
   answer.hit = Hit{t, at(ray, t), Eigen::Vector3d::UnitZ(), p};
   return true;
 }
-}  // namespace detail
 
-namespace detail {
 /// The static filter under an identity or translation transform, with radii of its own rather
 /// than the prepared bound's: the exact object ray is (o − c, v), v the world direction and the
 /// kernel's own (r_v = 0), and the kernel's origin õ = fl(o + x), x = −c exactly (Transform's
@@ -391,16 +389,19 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
   // First the static filter: the fast kernel's doubles and a bound; balls only when it
   // cannot decide. Inline, like the fast kernel's query, since most rays end here.
   const Transform& m = prepared.instance.world_from_object;
-  if constexpr (std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {
+  // Identity and translation: the plane's and the disk's own path, the box's filter with its
+  // own radius (each falls through to the general path when it cannot decide).
+  constexpr bool planar = std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>;
+  if constexpr (planar || detail::k_certified_unrotated<Shape>) {
     if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
       CertifiedAnswer answer;
-      if (detail::certified_axis_crossing<std::is_same_v<Shape, Disk>>(m, ray, answer)) return answer;
-    }
-  }
-  if constexpr (detail::k_certified_unrotated<Shape>) {
-    if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
-      CertifiedAnswer answer;
-      if (detail::certified_unrotated(prepared.instance, ray, answer)) return answer;
+      bool decided = false;
+      if constexpr (planar) {
+        decided = detail::certified_axis_crossing<std::is_same_v<Shape, Disk>>(m, ray, answer);
+      } else {
+        decided = detail::certified_unrotated(prepared.instance, ray, answer);
+      }
+      if (decided) return answer;
     }
   }
   if (prepared.bound.valid) {
