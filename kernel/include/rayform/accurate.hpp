@@ -464,6 +464,11 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
       delta = newton_step();
       if (delta * first < 0 && std::abs(delta) > 0.45 * std::abs(first)) return fast_answer(instance, ray);
       correction += delta;
+      // Steps that moved s by more than 2^-10 of it left the fast root's basin (a fast t is off
+      // by 10⁻⁵ of it at most where this mode promises anything): the fast answer. The fuzz
+      // target's cone hit at its apex, an object direction of 10⁶⁹, had a slope of 4·10⁻²⁸¹
+      // there and stepped t from 2^-230 to 2^818, with a NaN normal.
+      if (!(std::abs(correction) <= 0x1p-10 * std::abs(s0))) return fast_answer(instance, ray);
       if (!(std::abs(delta) > 0x1p-32 * std::abs(s0))) break;
     }
   }
