@@ -1053,15 +1053,33 @@ RAYFORM_INLINE std::optional<Hit> accurate_query(const Instance<Shape>& instance
   return detail::face_hit_by_division(instance, ray, *found);
 }
 
-/// accurate_query out of line. The curved shapes', the mesh's and the box's queries are called
-/// so; the plane's and the disk's, whose hits are all faces, are inlined into the caller's loop
+/// accurate_query out of line, one function for each transform kind, in which every test of
+/// the kind is folded. The curved shapes', the mesh's and the box's queries are called so; the
+/// plane's and the disk's, whose hits are all faces, are inlined into the caller's loop
 /// (rayform bench, interleaved, median of five: the plane's identity query 4.8 → 4.4 ns, its
 /// translation query 6.1 → 5.6; inlined, the sphere's, the cylinder's and the cone's accurate
-/// queries were 5–10% slower, the box's no faster).
-template <class Shape>
-[[gnu::noinline]] std::optional<Hit> accurate_query_call(const Instance<Shape>& instance,
-                                                         const PreparedParts<Shape>* prepared, const Ray& ray) {
+/// queries were 5–10% slower, the box's no faster). One function for every kind was 14.5 KB
+/// of code for the sphere, which GCC 12 compiled with many spills; by kind it is 3.1–7.8 KB
+/// each, and the sphere's identity and translation rows, the cylinder's and the box's rows
+/// are 5–13% faster, the others within noise (rayform bench, docs/performance.md).
+template <class Shape, TransformKind Kind>
+[[gnu::noinline]] std::optional<Hit> accurate_query_of_kind(const Instance<Shape>& instance,
+                                                            const PreparedParts<Shape>* prepared, const Ray& ray) {
+  RAYFORM_ASSUME(instance.world_from_object.kind() == Kind);  // accurate_query_call's switch
   return accurate_query(instance, prepared, ray);
+}
+template <class Shape>
+RAYFORM_INLINE std::optional<Hit> accurate_query_call(const Instance<Shape>& instance,
+                                                      const PreparedParts<Shape>* prepared, const Ray& ray) {
+  using Kind = TransformKind;
+  switch (instance.world_from_object.kind()) {
+    case Kind::identity: return accurate_query_of_kind<Shape, Kind::identity>(instance, prepared, ray);
+    case Kind::translation: return accurate_query_of_kind<Shape, Kind::translation>(instance, prepared, ray);
+    case Kind::rigid: return accurate_query_of_kind<Shape, Kind::rigid>(instance, prepared, ray);
+    case Kind::similarity: return accurate_query_of_kind<Shape, Kind::similarity>(instance, prepared, ray);
+    case Kind::affine: break;
+  }
+  return accurate_query_of_kind<Shape, Kind::affine>(instance, prepared, ray);
 }
 template <class Shape>
 inline constexpr bool k_inline_accurate = std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>;
