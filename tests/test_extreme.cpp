@@ -429,6 +429,32 @@ TEST_CASE("Extreme, a ray leaving the cone's apex upward: certified decides the 
   CHECK_FALSE(answers.certified.exact_fallback);
 }
 
+TEST_CASE("Extreme, a ray from the cone's apex along its axis: certified decides the root the fast kernel rounds away", "[extreme][reference]") {
+  // Found by the fuzz target (fuzz/corpus/kernel/cone-apex-decided-root): the untransformed
+  // cone, a ray from ε = 1.7e-77 off the apex in the apex plane z = 1, along −z with t_min
+  // far below 0. The line meets the double cone at t = ±2ε/|v_z|: the root behind is on the
+  // upper nappe (z = 1 + 2ε), the one ahead on the cone. The fast kernel's point at the root
+  // behind, z = 1 + 3.4e-77, rounds onto the plane and passes its z ≤ 1 test, so it reports
+  // t < 0. The certified filter puts the slab's end at t = 0 exactly and decides the root
+  // ahead, without its exact fallback: its decided hit is not the fast kernel's here, and the
+  // fast t is outside its enclosure (docs/accuracy.md).
+  const Ray ray{{0, 1.727233711018889e-77, 1}, {0, 0, -438935188669344.0}, -3.1057942500504263e+231,
+                std::numeric_limits<double>::infinity()};
+  const Answers answers = answer(Cone{}, Transform(), ray);
+  REQUIRE(answers.exact.hit.has_value());
+  CHECK(answers.exact.hit->t_floor > 0);
+  REQUIRE(answers.certified.hit.has_value());
+  CHECK_FALSE(answers.certified.exact_fallback);
+  CHECK(answers.certified.t_lo <= answers.exact.hit->t_floor);
+  CHECK(answers.certified.t_hi >= answers.exact.hit->t_ceil);
+  REQUIRE(answers.fast.has_value());
+  // What makes the case: the fast kernel's t, below the enclosure (the fuzz target's invariant
+  // allows a decided hit that is not fast's only so).
+  CHECK(answers.fast->t < 0);
+  CHECK(answers.fast->t < answers.certified.t_lo);
+  CHECK(answers.certified.hit->t > 0);
+}
+
 TEST_CASE("Extreme, exact rays from 2^66 to 2^128 object units: the accurate far path stays faithful", "[extreme][reference]") {
   // One recentring step s = −o·v/(v·v), rounded, leaves about u of the origin's offset along
   // the ray: from 2^n object units, 2^(n−53). The steps now repeat while the last moved the

@@ -375,7 +375,9 @@ inline constexpr bool k_certified_unrotated = std::is_same_v<Shape, Box>;
 /// Certified mode, world space. First, for every primitive, a static filter
 /// (static_filter.hpp): the fast kernel's doubles and a derived bound on each quantity a
 /// decision needs; when it decides, the answer is the fast kernel's hit with that bound as
-/// the enclosure. Otherwise the fast kernel's own computation is run on balls: the
+/// the enclosure (or, where the fast kernel's rounding took a root the exact line does not
+/// have on the surface, which the cylinder's and the cone's t-spans do not share, the exact
+/// one's: docs/accuracy.md). Otherwise the fast kernel's own computation is run on balls: the
 /// midpoints are the fast kernel's doubles, bit for bit, and the radii enclose the exact
 /// object-space ray (the error of the kernel's double M⁻¹ included) and every rounding after
 /// it. When every comparison is decided for every value in the balls — the exact inputs among
