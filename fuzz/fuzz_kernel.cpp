@@ -4,7 +4,8 @@
 // t is finite and inside (t_min, t_max), its normal unit, and occluded agrees with intersect;
 // the certified mode, on every such input, returns t with t_lo ≤ t ≤ t_hi inside (t_min, t_max),
 // and when its filter decided, the rationals' decision with their exact t inside the enclosure,
-// and for a hit exactly the fast kernel's t unless that t is outside the enclosure.
+// and for a hit exactly the fast kernel's t (for the cylinder and the cone, unless that t is
+// outside the enclosure).
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cstdint>

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <optional>
+#include <type_traits>
 
 #include "rayform/certified.hpp"
 #include "rayform/rayform.hpp"
@@ -45,8 +46,8 @@ inline void check_hit(const char* shape, const std::optional<Hit>& hit, const Ra
 /// (range_error), a hit's t finite and inside (t_min, t_max), its normal unit, and occluded
 /// equal to intersect; for the certified mode, t_lo ≤ t ≤ t_hi inside (t_min, t_max), and when
 /// its filter decided, the rationals' hit or miss, their exact t inside the enclosure, and for
-/// a hit the fast kernel's t (or a fast t outside the enclosure, which the fast kernel's
-/// rounding took). Aborts, naming the shape and the ray, on the first broken one.
+/// a hit the fast kernel's t (or, for the cylinder and the cone, a fast t outside the
+/// enclosure, which the fast kernel's rounding took). Aborts, naming the shape and the ray, on the first broken one.
 template <class Shape>
 void check(const Shape& shape, const Transform& m, const Ray& ray) {
   const Instance<Shape> instance{shape, m};
@@ -82,11 +83,15 @@ void check(const Shape& shape, const Transform& m, const Ray& ray) {
         fail(Shape::name, "certified enclosure misses the exact t", ray);
       }
       if (!fast) fail(Shape::name, "certified decided a hit the fast kernel misses", ray);
-      // A decided hit other than fast's only where fast's t is outside the enclosure, so not the
-      // exact crossing's (fuzz/corpus/kernel/cone-apex-decided-root: a root 2e-77 above the
-      // cone's apex plane that the fast kernel's point rounds onto it).
+      // A decided hit other than fast's only for the cylinder and the cone, whose filters decide
+      // by t-spans rather than the kernel's point tests, and only where fast's t is outside the
+      // enclosure, so not the exact crossing's (fuzz/corpus/kernel/cone-apex-decided-root: a
+      // root 2e-77 above the cone's apex plane that the fast kernel's point rounds onto it).
+      constexpr bool spans = std::is_same_v<Shape, Cylinder> || std::is_same_v<Shape, Cone>;
       const bool fast_outside = fast->t < certified.t_lo || fast->t > certified.t_hi;
-      if (!(certified.hit->t == fast->t) && !fast_outside) fail(Shape::name, "certified's decided t is not fast's", ray);
+      if (!(certified.hit->t == fast->t) && !(spans && fast_outside)) {
+        fail(Shape::name, "certified's decided t is not fast's", ray);
+      }
     }
   }
 }

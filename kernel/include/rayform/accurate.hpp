@@ -1059,8 +1059,8 @@ RAYFORM_INLINE std::optional<Hit> accurate_query(const Instance<Shape>& instance
 /// (rayform bench, interleaved, median of five: the plane's identity query 4.8 → 4.4 ns, its
 /// translation query 6.1 → 5.6; inlined, the sphere's, the cylinder's and the cone's accurate
 /// queries were 5–10% slower, the box's no faster). One function for every kind was 14.5 KB
-/// of code for the sphere, which GCC 12 compiled with many spills; by kind it is 3.1–7.8 KB
-/// each, and the sphere's identity and translation rows, the cylinder's and the box's rows
+/// of code for the sphere (2580 instructions under GCC 12); by kind it is 3.1–7.8 KB each (569
+/// instructions under the identity), and the sphere's identity and translation rows, the cylinder's and the box's rows
 /// are 5–13% faster, the others within noise (rayform bench, docs/performance.md).
 template <class Shape, TransformKind Kind>
 [[gnu::noinline]] std::optional<Hit> accurate_query_of_kind(const Instance<Shape>& instance,

@@ -20,8 +20,8 @@
 /// Tells the optimiser that `condition` holds, so that it folds the branches it decides: the
 /// caller must make sure it does (undefined behaviour otherwise).
 #if defined(__GNUC__) || defined(__clang__)
-#define RAYFORM_ASSUME(condition) \
-  do {                            \
+#define RAYFORM_ASSUME(condition)          \
+  do {                                       \
     if (!(condition)) __builtin_unreachable(); \
   } while (false)
 #else
