@@ -209,6 +209,34 @@ TEST_CASE("Certified, reciprocal_bound is an upper bound on 1/|x| within a facto
   CHECK(detail::reciprocal_bound(0x1.8p1023) * 0x1.8p1023 >= 1);
 }
 
+TEST_CASE("Certified, a static filter's enclosure holds t − e and t + e rounded to nearest", "[certified]") {
+  // detail::enclosure(t, e) must give lo ≤ t − e and hi ≥ t + e exactly, for every t and every
+  // e ≥ 0 it is asked about: magnitudes from subnormal to near overflow, e from 0 (an exact t)
+  // to far above u·|t|. Checked in rationals.
+  std::mt19937_64 random(20261221);
+  std::uniform_int_distribution<int> exponent(-1074, 1020);
+  std::uniform_int_distribution<int> below(0, 60);
+  std::uniform_real_distribution<double> mantissa(1, 2);
+  long tight = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double t = std::ldexp(mantissa(random), exponent(random)) * (i % 2 ? -1 : 1);
+    const double e = i % 7 == 0 ? 0.0 : std::ldexp(std::abs(t), -below(random));
+    const detail::Enclosure enclosed = detail::enclosure(t, e);
+    CAPTURE(t, e, enclosed.lo, enclosed.hi);
+    const exact::Rational exact_t = exact::rational(t), exact_e = exact::rational(e);
+    REQUIRE(exact::rational(enclosed.lo) <= exact_t - exact_e);
+    REQUIRE(exact::rational(enclosed.hi) >= exact_t + exact_e);
+    // And no wider than it needs: 2R plus half an ulp at each end, with R ≤ (1 + 2^-45)·(e +
+    // u·|t| + 2^-1040)·(1 + 3u) and both ends at most 2|t| (half an ulp of each ≤ 2u·|t|), so
+    // the width is at most 2·(1 + 2^-44)·e + 8u·|t| + 4·2^-1040 away from the subnormal range.
+    if (std::abs(t) > 0x1p-1000) {
+      REQUIRE(enclosed.hi - enclosed.lo <= 2 * (1 + 0x1p-44) * e + 8 * 0x1p-53 * std::abs(t) + 4 * 0x1p-1040);
+      ++tight;
+    }
+  }
+  CHECK(tight > 190000);  // most t drawn are far from the subnormal range
+}
+
 TEST_CASE("Certified, the plane's and the disk's static filter: right decisions, enclosures that hold",
           "[certified][reference]") {
   for (const FilterCounts& n : {check_static_filter<Plane>(1000, 20261226),

@@ -29,6 +29,10 @@ struct CertifiedAnswer {
 struct ObjectRayBound {
   double origin_scale = 0, origin_offset = 0, direction_scale = 0;
   bool valid = true;  ///< false when ‖I − A·X‖∞ < 1 cannot be shown or a bound overflows: every query goes exact
+  /// Whether the origin's radius, the direction's, is zero (the scales are): then the query
+  /// takes no norm of the world ray. Flags rather than the doubles' tests, which cost a
+  /// certified identity sphere query 16 instructions of its 232 (callgrind, scratch loop).
+  bool origin_exact = true, direction_exact = true;
 };
 
 /// The bound for a transform with linear part A, translation c and the kernel's inverse
@@ -97,6 +101,8 @@ inline ObjectRayBound object_ray_bound(const Transform& m) {
   if (!(std::isfinite(bound.origin_scale) && std::isfinite(bound.origin_offset) && std::isfinite(bound.direction_scale))) {
     bound.valid = false;
   }
+  bound.origin_exact = bound.origin_scale == 0 && bound.origin_offset == 0;
+  bound.direction_exact = bound.direction_scale == 0;
   return bound;
 }
 
@@ -112,10 +118,8 @@ RAYFORM_INLINE ObjectRayRadii radii(const Ray& world_ray, const ObjectRayBound& 
   // of a 13 ns certified sphere query when they were taken anyway).
   const auto norm = [](const Eigen::Vector3d& x) { return x.cwiseAbs().maxCoeff(); };
   ObjectRayRadii r;
-  if (bound.origin_scale != 0 || bound.origin_offset != 0) {
-    r.origin = widen(bound.origin_scale * norm(world_ray.origin) + bound.origin_offset);
-  }
-  if (bound.direction_scale != 0) r.direction = widen(bound.direction_scale * norm(world_ray.direction));
+  if (!bound.origin_exact) r.origin = widen(bound.origin_scale * norm(world_ray.origin) + bound.origin_offset);
+  if (!bound.direction_exact) r.direction = widen(bound.direction_scale * norm(world_ray.direction));
   return r;
 }
 
@@ -330,8 +334,9 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
     if (side > e_side) return true;  // outside the rim: a miss
     if (!(side < -e_side)) return false;
   }
-  answer.t_lo = down(t - e);
-  answer.t_hi = up(t + e);
+  const Enclosure enclosed = enclosure(t, e);
+  answer.t_lo = enclosed.lo;
+  answer.t_hi = enclosed.hi;
   answer.hit = Hit{t, at(ray, t), Eigen::Vector3d::UnitZ(), p};
   return true;
 }
@@ -352,8 +357,9 @@ RAYFORM_INLINE bool certified_unrotated(const Instance<Shape>& instance, const R
   f = static_filter(instance.shape, r, ro, 0.0);
   if (f.outcome == StaticFilter::Outcome::miss) return true;
   if (f.outcome != StaticFilter::Outcome::hit) return false;
-  answer.t_lo = down(f.t - f.error);
-  answer.t_hi = up(f.t + f.error);
+  const Enclosure enclosed = enclosure(f.t, f.error);
+  answer.t_lo = enclosed.lo;
+  answer.t_hi = enclosed.hi;
   if constexpr (std::is_same_v<Shape, Box>) {
     answer.hit = Hit{f.t, at(ray, f.t), f.normal, f.point};
   } else {
@@ -416,8 +422,9 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
     CertifiedAnswer answer;
     if (f.outcome == detail::StaticFilter::Outcome::miss) return answer;
     if (f.outcome == detail::StaticFilter::Outcome::hit) {
-      answer.t_lo = detail::down(f.t - f.error);
-      answer.t_hi = detail::up(f.t + f.error);
+      const detail::Enclosure enclosed = detail::enclosure(f.t, f.error);
+      answer.t_lo = enclosed.lo;
+      answer.t_hi = enclosed.hi;
       answer.hit = Hit{f.t, at(ray, f.t), detail::certified_world_normal<Shape>(m, f.normal), f.point};
       return answer;
     }

@@ -74,6 +74,20 @@ RAYFORM_INLINE Placement place(double t, double e, const Ray& r) {
   return Placement::undecided;
 }
 
+/// An enclosure [t_lo, t_hi] of an exact t within e of t̃, as doubles rounded to nearest: with
+/// R = safety·(e + u·|t̃| + tiny), fl(t̃ − R) ≤ t̃ − R + u·(|t̃| + R) + 2^-1075 ≤ t̃ − e, since
+/// R·(1 − u) ≥ e + u·|t̃| + 2^-1075 (the safety factor covers 1/(1 − u) and R's own three
+/// roundings), and likewise fl(t̃ + R) ≥ t̃ + e. The margin u·|t̃| is a quarter of the
+/// outward step of down and up (4u·|x|), and one multiply-add instead of two steps: measured
+/// with the sphere's identity query in a scratch loop, certified/fast 1.77 → 1.72.
+struct Enclosure {
+  double lo, hi;
+};
+RAYFORM_INLINE Enclosure enclosure(double t, double e) {
+  const double radius = k_filter_safety * (e + k_filter_u * std::abs(t) + k_filter_tiny);
+  return {t - radius, t + radius};
+}
+
 /// The fast kernel's unit-sphere computation on the object ray (õ, ṽ) it computed, with a
 /// bound on how far each quantity is from its value on the exact object ray (o*, v*), where
 /// |õ_i − o*_i| ≤ ro and |ṽ_i − v*_i| ≤ rv for every i. Derived in docs/accuracy.md ("the
@@ -92,7 +106,7 @@ RAYFORM_INLINE Placement place(double t, double e, const Ray& r) {
 /// - s = √D:            E_s = E_D·(1 + u)/s̃ + 2u·s̃   (|√D̃ − √D*| ≤ E_D/√D̃)
 /// - q = b ± s:         E_q = E_b + E_s + 2u·|q̃|   (± is the sign the kernel chose, not b*'s)
 /// - t = x/y (c/q, q/a): E = (E_x + |t̃|·E_y)/(|ỹ| − E_y) + 2u·|t̃|, with |ỹ| ≥ 2E_y so
-///   that 1/(|ỹ| − E_y) ≤ 2/|ỹ| ≤ 2·reciprocal_bound(ỹ).
+///   that 1/(|ỹ| − E_y) ≤ 2/|ỹ| ≤ fl(2/|ỹ|)·(1 + u).
 /// Each E also gets 2^-1040 for roundings in the subnormal range (absolute, at most 2^-1075
 /// each). Every bound is evaluated in doubles from non-negative terms in fewer than 60
 /// roundings and multiplied by 1 + 2^-45 ≥ 1 + 256u, which covers those roundings and the few
@@ -109,19 +123,36 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
   const double discriminant = unit_sphere_discriminant(o, v);
   const double a = dot3(v, v);
   const double oo = dot3(o, o);
-  // The input parts (zero for identity and exact translations, whose object ray is exact).
-  double input_a = 0, input_b = 0, input_c = 0, input_d = 0;
-  if (ro != 0 || rv != 0) {
+  // The input parts with the subnormal term, times the safety factor (the input parts are zero
+  // for identity and exact translations, whose object ray is exact), and each E's rounding
+  // part after them, its constants premultiplied: the same bounds, in half the operations.
+  constexpr double base = safety * tiny;
+  double input_a = base, input_b = base, input_c = base, input_d = base;
+  if (rv == 0 && ro != 0) {
+    // A translation's: d_v = 0, so E_a's input part is zero and Δw = d_o·n_v (the general
+    // terms below with d_v = 0, which the compiler cannot drop from doubles).
+    const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(o.z());
+    const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z());
+    const double d_o = 2 * ro;
+    const double dw = d_o * n_v;
+    input_b = safety * dw + base;
+    input_c = safety * ((2 * n_o + d_o) * d_o) + base;
+    input_d = safety * ((2 * n_o * n_v + dw) * dw) + base;
+  } else if (ro != 0 || rv != 0) {
     const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(o.z());
     const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z());
     const double d_o = 2 * ro, d_v = 2 * rv;
     const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
-    input_a = (2 * n_v + d_v) * d_v;
-    input_b = d_o * n_v + (n_o + d_o) * d_v;
-    input_c = (2 * n_o + d_o) * d_o;
-    input_d = input_a + (2 * n_o * n_v + dw) * dw;
+    const double part_a = (2 * n_v + d_v) * d_v;
+    // The subnormal term added after the product: safety·(0 + tiny) multiplies a subnormal,
+    // which took a microcode assist (a translation's d_v = 0 makes the first part zero: the
+    // scratch loop's translation query went from 28 to 52 ns).
+    input_a = safety * part_a + base;
+    input_b = safety * (d_o * n_v + (n_o + d_o) * d_v) + base;
+    input_c = safety * ((2 * n_o + d_o) * d_o) + base;
+    input_d = safety * (part_a + (2 * n_o * n_v + dw) * dw) + base;
   }
-  const double e_d = safety * (input_d + 9 * u * a * (1 + 2 * oo) + tiny);
+  const double e_d = input_d + a * (safety * 9 * u + safety * 18 * u * oo);
   if (discriminant < -e_d) {
     out.outcome = Outcome::miss;  // no real root: the exact line misses the sphere
     return out;
@@ -132,22 +163,33 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
   const double s = std::sqrt(discriminant);
   const double ov = std::abs(o.x() * v.x()) + std::abs(o.y() * v.y()) + std::abs(o.z() * v.z());
   const double q = b + std::copysign(s, b);
-  const double e_a = safety * (input_a + 4 * u * a + tiny);
-  const double e_b = safety * (input_b + 4 * u * ov + tiny);
-  const double e_c = safety * (input_c + 5 * u * (oo + 1) + tiny);
-  const double e_s = safety * (e_d * (1 + u) * reciprocal_bound(s) + 2 * u * s + tiny);
+  const double e_a = input_a + safety * 4 * u * a;
+  const double e_b = input_b + safety * 4 * u * ov;
+  const double e_c = input_c + safety * 5 * u * (oo + 1);
+  const double e_s = safety * (e_d * (1 + u) / s + 2 * u * s + tiny);
   const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
-  if (!(std::abs(q) >= 2 * e_q) || !(a >= 2 * e_a)) return out;
+  if (!(std::abs(q) >= 2 * e_q)) return out;
   // q > 0: near = c/q, far = q/a; q < 0: near = q/a, far = c/q (the exact roots keep this
   // order: the sign chosen for q, not b's, says which formula is the smaller root). The far
-  // root's division only where the kernel does it.
+  // root's division only where the kernel does it, and a's test only where a divides.
+  // quotient_error's bound with 2/|ỹ| divided rather than reciprocal_bound's power of two (up
+  // to twice as large, and ten integer instructions a call): the division's rounding is one
+  // more dropped (1 + u), and ∞ or NaN in ỹ makes E_y (which has 2u·|ỹ| or 4u·ã) and so the
+  // bound ∞ or NaN. Measured with the identity query in a scratch loop, with e_s's division
+  // below: certified/fast 1.73 → 1.65.
+  const auto error = [&](double t, double e_x, double y, double e_y) RAYFORM_INLINE_LAMBDA {
+    const double magnitude = std::abs(t);
+    return safety * ((e_x + magnitude * e_y) * (2 / std::abs(y)) + 2 * u * magnitude + tiny);
+  };
   const bool positive = q > 0;
+  if (!positive && !(a >= 2 * e_a)) return out;
   double t = positive ? c / q : q / a;
-  double e = positive ? quotient_error(t, e_c, q, e_q) : quotient_error(t, e_q, a, e_a);
+  double e = positive ? error(t, e_c, q, e_q) : error(t, e_q, a, e_a);
   Placement placement = place(t, e, r);
   if (placement == Placement::outside) {
+    if (positive && !(a >= 2 * e_a)) return out;
     t = positive ? q / a : c / q;
-    e = positive ? quotient_error(t, e_q, a, e_a) : quotient_error(t, e_c, q, e_q);
+    e = positive ? error(t, e_q, a, e_a) : error(t, e_c, q, e_q);
     placement = place(t, e, r);
   }
   if (placement == Placement::undecided) return out;
