@@ -64,6 +64,25 @@ RAYFORM_INLINE double quotient_error(double t, double e_x, double y, double e_y)
          ((e_x + magnitude * e_y) * 2 * reciprocal_bound(y) + 2 * k_filter_u * magnitude + k_filter_tiny);
 }
 
+/// quotient_error with 2/|ỹ| divided, not reciprocal_bound's power of two (up to twice as
+/// large, and about ten integer instructions a call): the division's rounding is one more
+/// dropped (1 + u). Only for an e_y with a term of at least u·|ỹ|, so that an infinite ỹ, whose
+/// reciprocal is 0, still makes the bound ∞ or NaN (undecided). Measured with the sphere's
+/// identity query in a scratch loop, with its E_s's division: certified/fast 1.73 → 1.65.
+RAYFORM_INLINE double quotient_error_divided(double t, double e_x, double y, double e_y) {
+  const double magnitude = std::abs(t);
+  return k_filter_safety * ((e_x + magnitude * e_y) * (2 / std::abs(y)) + 2 * k_filter_u * magnitude + k_filter_tiny);
+}
+
+/// Whether the exact b* exceeds the exact a*, for a* within e_a of ã and b* within e_b of b̃:
+/// b̃ − ã > e_a + e_b, decided from fl(b̃ − ã) > safety·fl(e_a + e_b) (each rounding within u of
+/// its result, a subnormal difference exact; safety ≥ (1 + u)/(1 − u)). An infinite end with
+/// bound 0 (no crossing) compares as ±∞ does; ∞ − ∞ and NaN are not above. Three operations
+/// where up(ã + e_a) < down(b̃ − e_b) took ten.
+RAYFORM_INLINE bool exceeds(double b, double e_b, double a, double e_a) {
+  return b - a > k_filter_safety * (e_a + e_b);
+}
+
 /// Where the exact t, within e of t̃, lies against the ray's open (t_min, t_max). Rounded
 /// differences compare correctly with these tests: rounding is monotone and t_min, t_max are
 /// doubles. NaN or ∞ in e leaves it undecided.
@@ -172,14 +191,9 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
   // q > 0: near = c/q, far = q/a; q < 0: near = q/a, far = c/q (the exact roots keep this
   // order: the sign chosen for q, not b's, says which formula is the smaller root). The far
   // root's division only where the kernel does it, and a's test only where a divides.
-  // quotient_error's bound with 2/|ỹ| divided rather than reciprocal_bound's power of two (up
-  // to twice as large, and ten integer instructions a call): the division's rounding is one
-  // more dropped (1 + u), and ∞ or NaN in ỹ makes E_y (which has 2u·|ỹ| or 4u·ã) and so the
-  // bound ∞ or NaN. Measured with the identity query in a scratch loop, with e_s's division
-  // below: certified/fast 1.73 → 1.65.
-  const auto error = [&](double t, double e_x, double y, double e_y) RAYFORM_INLINE_LAMBDA {
-    const double magnitude = std::abs(t);
-    return safety * ((e_x + magnitude * e_y) * (2 / std::abs(y)) + 2 * u * magnitude + tiny);
+  // The quotients' bounds divide (quotient_error_divided: E_q has 2u·|q̃| and E_a 4u·ã).
+  const auto error = [](double t, double e_x, double y, double e_y) RAYFORM_INLINE_LAMBDA {
+    return quotient_error_divided(t, e_x, y, e_y);
   };
   const bool positive = q > 0;
   if (!positive && !(a >= 2 * e_a)) return out;
@@ -277,8 +291,9 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
 /// - otherwise undecided.
 /// The exact entry (exit) is the largest entering (smallest leaving) crossing, within the
 /// largest of their bounds E of the kernel's (|max a_i − max b_i| ≤ max |a_i − b_i|). The line
-/// meets the closed cube when entry ≤ exit: decided when up(entry + E_entry) ≤ down(exit −
-/// E_exit), or down(entry − E_entry) > up(exit + E_exit). Then the entry's placement in
+/// meets the closed cube when entry ≤ exit: decided when exit − entry > E_entry + E_exit, or
+/// entry − exit > E_entry + E_exit (`exceeds`; the first strict, which leaves the cases of
+/// equality undecided, where the closed test would decide). Then the entry's placement in
 /// (t_min, t_max), and if it is outside the exit's, as the kernel tries them. Infinite entry or
 /// exit (no crossing on any axis) carry E = 0; an overflowed crossing or a bound that is not
 /// finite leaves the case undecided (tests/test_extreme.cpp's subnormal direction: the crossings
@@ -322,11 +337,11 @@ RAYFORM_INLINE StaticFilter box_static_filter(const Ray& r, double ro, double rv
     out.outcome = Outcome::miss;
     return out;
   }
-  if (down(s.entry - e_entry) > up(s.exit + e_exit)) {
+  if (exceeds(s.entry, e_entry, s.exit, e_exit)) {
     out.outcome = Outcome::miss;  // the exact line misses the closed cube
     return out;
   }
-  if (!(up(s.entry + e_entry) <= down(s.exit - e_exit))) return out;  // near an edge or corner
+  if (!exceeds(s.exit, e_exit, s.entry, e_entry)) return out;  // near an edge or corner
   double t = s.entry, e = e_entry;
   int axis = s.entry_axis;
   double side = -1;
@@ -361,8 +376,8 @@ struct BoundedCrossing {
 /// Of two crossings a and b, which one the exact max(a*, b*) (take_max) or min(a*, b*) is: 0
 /// for a, 1 for b, −1 when their enclosures overlap and the exact order is not known.
 RAYFORM_INLINE int decided_extreme(BoundedCrossing a, BoundedCrossing b, bool take_max) {
-  if (down(a.t - a.e) > up(b.t + b.e)) return take_max ? 0 : 1;  // a* > b*
-  if (down(b.t - b.e) > up(a.t + a.e)) return take_max ? 1 : 0;  // b* > a*
+  if (exceeds(a.t, a.e, b.t, b.e)) return take_max ? 0 : 1;  // a* > b*
+  if (exceeds(b.t, b.e, a.t, a.e)) return take_max ? 1 : 0;  // b* > a*
   return -1;
 }
 
@@ -376,16 +391,18 @@ RAYFORM_INLINE bool bounded_roots(double a, double b, double c, double discrimin
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   const double root = std::sqrt(discriminant);
   const double q = -(b + std::copysign(root, b));
-  const double e_s = safety * (e_d * (1 + u) * reciprocal_bound(root) + 2 * u * root + tiny);
+  // Divisions, not reciprocal_bound (as the sphere's; E_a has a term of u·|ã| or more, E_q
+  // 2u·|q̃|, and √D̃ = ∞ makes E_s ∞).
+  const double e_s = safety * (e_d * (1 + u) / root + 2 * u * root + tiny);
   const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
   if (!(std::abs(q) >= 2 * e_q)) return false;
   const QuadraticRoots<double> roots = quadratic_roots(a, b, c, discriminant);
   const double r0 = q / a, r1 = c / q;
-  const double e0 = quotient_error(r0, e_q, a, e_a), e1 = quotient_error(r1, e_c, q, e_q);
+  const double e0 = quotient_error_divided(r0, e_q, a, e_a), e1 = quotient_error_divided(r1, e_c, q, e_q);
   const bool first = r0 < r1;  // the kernel's order
   near = {roots.near, first ? e0 : e1};
   far = {roots.far, first ? e1 : e0};
-  return up(near.t + near.e) < down(far.t - far.e) && std::abs(near.t) < k_infinity &&
+  return exceeds(far.t, far.e, near.t, near.e) && std::abs(near.t) < k_infinity &&
          std::abs(far.t) < k_infinity && far.e < k_infinity;  // the exact order too; no overflow
 }
 
@@ -453,8 +470,13 @@ RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
 ///   is one (the cylinder's cap; the cone's apex plane meets its solid in one point only).
 /// The hit is the kernel's: t̃ the double it computes for that part (QuadraticRoots,
 /// plane_crossing), its point (at, point_on_plane) and its object normal (`side_normal(p)`,
-/// or ±z).
-template <class SideNormal>
+/// or ±z). ByDifference: the ends compared by `exceeds`, else by outward steps (the same
+/// decisions up to equality). Measured in rayform bench, pinned, two rounds of three builds
+/// interleaved (certified/fast): by difference the cone's rigid, similarity and affine rows
+/// were 1.84–1.91 against 2.25–2.32 by steps, and the cylinder's 1.91–1.94 against 1.60–1.65,
+/// their identity and translation rows within 0.06: GCC lays the two out differently, not
+/// traced further. So the cone compares by difference and the cylinder by steps.
+template <bool ByDifference, class SideNormal>
 RAYFORM_INLINE StaticFilter span_filter(const Ray& r, BoundedCrossing side_in, BoundedCrossing side_out,
                                         const SlabSpan& slab, bool top, SideNormal side_normal) {
   using Outcome = StaticFilter::Outcome;
@@ -467,11 +489,19 @@ RAYFORM_INLINE StaticFilter span_filter(const Ray& r, BoundedCrossing side_in, B
   };
   const BoundedCrossing entry = end(in_part, side_in, slab.in, std::max(side_in.t, slab.in.t));
   const BoundedCrossing exit = end(out_part, side_out, slab.out, std::min(side_out.t, slab.out.t));
-  if (down(entry.t - entry.e) > up(exit.t + exit.e)) {
+  // Whether high* > low* is decided.
+  const auto above = [](BoundedCrossing high, BoundedCrossing low) RAYFORM_INLINE_LAMBDA {
+    if constexpr (ByDifference) {
+      return exceeds(high.t, high.e, low.t, low.e);
+    } else {
+      return down(high.t - high.e) > up(low.t + low.e);
+    }
+  };
+  if (above(entry, exit)) {
     out.outcome = Outcome::miss;  // the exact line misses the closed solid
     return out;
   }
-  if (!(up(entry.t + entry.e) < down(exit.t - exit.e))) return out;  // near a rim or the apex
+  if (!above(exit, entry)) return out;  // near a rim or the apex
   BoundedCrossing hit = entry;
   int part = in_part;
   double height = slab.in_height;
@@ -556,7 +586,7 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   const auto side_normal = [&r](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA {
     return nonzero_normal(Eigen::Vector3d(p.x(), p.y(), 0), r.direction);  // as Cylinder::intersect
   };
-  return span_filter(r, side_in, side_out, slab, true, side_normal);
+  return span_filter<false>(r, side_in, side_out, slab, true, side_normal);
 }
 
 /// The cone's static filter: the solid x² + y² ≤ w² (w = (1 − z)/2) cut by the slab
@@ -632,7 +662,7 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
     }
   }
   const auto side_normal = [](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA { return Cone::side_normal(p); };
-  return span_filter(r, side_in, side_out, slab, false, side_normal);
+  return span_filter<true>(r, side_in, side_out, slab, false, side_normal);
 }
 
 /// The mesh's static filter, on the fast kernel's own arithmetic (Mesh::nearest_face: the
