@@ -237,6 +237,37 @@ TEST_CASE("Certified, a static filter's enclosure holds t − e and t + e rounde
   CHECK(tight > 190000);  // most t drawn are far from the subnormal range
 }
 
+TEST_CASE("Certified, exceeds decides b* > a* only when b − e_b > a + e_a exactly", "[certified]") {
+  constexpr double k_infinity = detail::k_infinity;
+  // Near ties drawn on purpose: b within a few ulps of a + e_a + e_b, at every magnitude, where
+  // a test that drops a bound or compares the wrong way decides wrongly (exceeds needs no
+  // safety factor: rounding is monotone, so fl(b − a) > fl(e_a + e_b) implies b − a > e_a + e_b).
+  std::mt19937_64 random(20261222);
+  // a's magnitude up to 2^20 either side of the bounds' (so that b − a rounds), the bounds
+  // with full mantissas (so that their sum rounds).
+  std::uniform_int_distribution<int> exponent(-1000, 980), shift(-20, 20), below(0, 60), nudge(-3, 3);
+  std::uniform_real_distribution<double> mantissa(1, 2);
+  long decided = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const int scale = exponent(random);
+    const double a = std::ldexp(mantissa(random), scale + shift(random)) * (i % 2 ? -1 : 1);
+    const double e_a = std::ldexp(mantissa(random), scale - below(random)), e_b = std::ldexp(mantissa(random), scale);
+    double b = a + (e_a + e_b);
+    for (int k = nudge(random); k != 0; k += k > 0 ? -1 : 1) b = std::nextafter(b, k > 0 ? k_infinity : -k_infinity);
+    if (!detail::exceeds(b, e_b, a, e_a)) continue;
+    ++decided;
+    CAPTURE(a, e_a, b, e_b);
+    REQUIRE(exact::rational(b) - exact::rational(e_b) > exact::rational(a) + exact::rational(e_a));
+  }
+  CHECK(decided > 10000);  // the test decides some, near the line
+  // No crossing on a side (±∞ with bound 0) compares as ±∞ does; ∞ − ∞ and NaN do not.
+  CHECK(detail::exceeds(k_infinity, 0, 1, 1));
+  CHECK(detail::exceeds(1, 1, -k_infinity, 0));
+  CHECK_FALSE(detail::exceeds(k_infinity, 0, k_infinity, 0));
+  CHECK_FALSE(detail::exceeds(1, 0, 0, k_infinity));
+  CHECK_FALSE(detail::exceeds(std::numeric_limits<double>::quiet_NaN(), 0, 0, 0));
+}
+
 TEST_CASE("Certified, the plane's and the disk's static filter: right decisions, enclosures that hold",
           "[certified][reference]") {
   for (const FilterCounts& n : {check_static_filter<Plane>(1000, 20261226),

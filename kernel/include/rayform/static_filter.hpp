@@ -75,13 +75,11 @@ RAYFORM_INLINE double quotient_error_divided(double t, double e_x, double y, dou
 }
 
 /// Whether the exact b* exceeds the exact a*, for a* within e_a of ã and b* within e_b of b̃:
-/// b̃ − ã > e_a + e_b, decided from fl(b̃ − ã) > safety·fl(e_a + e_b) (each rounding within u of
-/// its result, a subnormal difference exact; safety ≥ (1 + u)/(1 − u)). An infinite end with
-/// bound 0 (no crossing) compares as ±∞ does; ∞ − ∞ and NaN are not above. Three operations
-/// where up(ã + e_a) < down(b̃ − e_b) took ten.
-RAYFORM_INLINE bool exceeds(double b, double e_b, double a, double e_a) {
-  return b - a > k_filter_safety * (e_a + e_b);
-}
+/// b̃ − ã > e_a + e_b, decided exactly from fl(b̃ − ã) > fl(e_a + e_b), as rounding is monotone
+/// (overflow and the subnormal range included): b̃ − ã ≤ e_a + e_b would give fl(b̃ − ã) ≤
+/// fl(e_a + e_b). An infinite end with bound 0 (no crossing) compares as ±∞ does; ∞ − ∞ and
+/// NaN are not above. Three operations where down(b̃ − e_b) > up(ã + e_a) took ten.
+RAYFORM_INLINE bool exceeds(double b, double e_b, double a, double e_a) { return b - a > e_a + e_b; }
 
 /// Where the exact t, within e of t̃, lies against the ray's open (t_min, t_max). Rounded
 /// differences compare correctly with these tests: rounding is monotone and t_min, t_max are
