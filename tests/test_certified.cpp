@@ -234,7 +234,9 @@ TEST_CASE("Certified, a static filter's enclosure holds t − e and t + e rounde
       ++tight;
     }
   }
-  CHECK(tight > 190000);  // most t drawn are far from the subnormal range
+  // |t| > 2^-1000 for 2021 of the 2095 exponents drawn, about 193 000 of the 200 000: the width
+  // check ran on them all.
+  CHECK(tight > 190000);
 }
 
 TEST_CASE("Certified, exceeds decides b* > a* only when b − e_b > a + e_a exactly", "[certified]") {
@@ -259,7 +261,10 @@ TEST_CASE("Certified, exceeds decides b* > a* only when b − e_b > a + e_a exac
     CAPTURE(a, e_a, b, e_b);
     REQUIRE(exact::rational(b) - exact::rational(e_b) > exact::rational(a) + exact::rational(e_a));
   }
-  CHECK(decided > 10000);  // the test decides some, near the line
+  // Nudges of +1 to +3 ulps, three in seven, put b above the line, so at least about 86 000 draws are
+  // decided (91 205 with this seed, some unnudged ones too): fewer than 10 000 would mean the
+  // test checks little.
+  CHECK(decided > 10000);
   // No crossing on a side (±∞ with bound 0) compares as ±∞ does; ∞ − ∞ and NaN do not.
   CHECK(detail::exceeds(k_infinity, 0, 1, 1));
   CHECK(detail::exceeds(1, 1, -k_infinity, 0));
