@@ -207,6 +207,59 @@ TEST_CASE("Accurate, spheres under rigid and similarity transforms: t from the w
   }
 }
 
+TEST_CASE("Accurate, the world sphere's normal normalised by its known length: within 3.5u per component",
+          "[accurate]") {
+  // detail::unit_normal_near: g/|g| as g·k, k = ρ + ρ·e·(3e/8 − 1/2) with e = |g|²·ρ² − 1 and
+  // ρ² exact, each component within (3.5u + 2^-61)·|ĝ_i| of ĝ = g/|g| (the derivation is in its
+  // comment), checked here in 100-digit arithmetic. ρ as world_sphere forms it (26 significant
+  // bits) for r from 2^-900 to 2^900; g in random directions, some with a zero or tiny
+  // component, and |g|·ρ from 1 − 2^-21 to 1 + 2^-21, so that e reaches about 2^-20, where the
+  // series' 3e²/8 term is about 2^-42 (without it the check fails). Beyond |e| = 2^-20 the
+  // answer is unit_vector's, bit for bit. And world_sphere's own ρ: ρ² exact, ρ within 2^-25 of
+  // 1/√r_hi.
+  using Big = boost::multiprecision::cpp_bin_float_100;
+  const double u = unit_roundoff<double>;
+  std::mt19937_64 rng(20261221);
+  std::uniform_real_distribution<double> unit(-1, 1), fraction(0, 1);
+  long near = 0, far = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double r = std::ldexp(1 + fraction(rng), static_cast<int>(std::floor(1800 * fraction(rng))) - 900);
+    const double rho = detail::short_mantissa(1 / std::sqrt(r));
+    const double rho_squared = rho * rho;
+    REQUIRE(Big(rho) * Big(rho) == Big(rho_squared));
+    Eigen::Vector3d direction(unit(rng), unit(rng), unit(rng));
+    if (i % 7 == 0) direction[i % 3] = 0;
+    if (i % 11 == 0) direction[(i + 1) % 3] *= 1e-200;
+    if (direction.isZero(0.0)) continue;
+    const bool beyond = i % 10 == 0;
+    const double f = std::ldexp(fraction(rng) < 0.5 ? -1.0 : 1.0, beyond ? -19 : -21 - static_cast<int>(40 * fraction(rng)));
+    const Eigen::Vector3d g = direction.normalized() * ((1 + f) / rho);
+    CAPTURE(r, rho, g.transpose(), f);
+    const Eigen::Vector3d n = detail::unit_normal_near(g, rho, rho_squared);
+    if (beyond) {
+      ++far;
+      const Eigen::Vector3d expected = unit_vector(g);
+      REQUIRE(std::memcmp(n.data(), expected.data(), sizeof(double) * 3) == 0);
+      continue;
+    }
+    ++near;
+    const Big length = sqrt(Big(g[0]) * Big(g[0]) + Big(g[1]) * Big(g[1]) + Big(g[2]) * Big(g[2]));
+    for (int k = 0; k < 3; ++k) {
+      const Big exact = Big(g[k]) / length;
+      CAPTURE(k);
+      REQUIRE(abs(Big(n[k]) - exact) <= (3.5 * u + 0x1p-61) * abs(exact));
+    }
+  }
+  CHECK(near >= 17000);  // coverage only: 9 in 10 draws, less the few zero directions
+  CHECK(far >= 1900);
+  const Transform m = Transform::translate({3.25, -7.5, 1e3 / 3}) * Transform::rotate_z(0.7) *
+                      Transform::rotate_y(-2.1) * Transform::rotate_x(1.3) * Transform::scale({2.5, 2.5, 2.5});
+  const detail::WorldSphere sphere = detail::world_sphere(m);
+  REQUIRE(sphere.usable);
+  REQUIRE(Big(sphere.rho) * Big(sphere.rho) == Big(sphere.rho_squared));
+  REQUIRE(abs(Big(sphere.rho) * sqrt(Big(sphere.r.hi)) - 1) <= 0x1p-25);
+}
+
 TEST_CASE("Accurate, prepared instances answer as unprepared ones, bit for bit", "[accurate]") {
   // prepare_accurate forms the face planes once; an unprepared instance forms the hit face's
   // plane by the same function on every face hit. Every family, the ill-conditioned ones

@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <type_traits>
@@ -802,6 +804,8 @@ RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const FacePl
 /// - H = −E: the dropped wᵀE²w is below 2^-76 of |w|² under the check |E_ij| ≤ 2^-40, and
 ///   about 40u² (2^-101) for an E of a few u, far below the u of |w|² that t needs
 ///   (world_sphere_hit).
+/// - ρ ≈ 1/√r_hi with its low 27 bits cleared, so that ρ² (26 significant bits squared) is a
+///   double exactly: world_sphere_hit normalises the normal with it (unit_normal_near).
 /// `usable` is false where that check fails (it should not for these kinds, which
 /// `from_matrix` grants only within 16u of orthogonality) or r is outside [2^-900, 2^900], so
 /// that no square of a point within 1024 radii, nor its TwoProd's error, overflows or
@@ -809,8 +813,20 @@ RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const FacePl
 struct WorldSphere {
   DoubleDouble r;
   double h00 = 0, h11 = 0, h22 = 0, h01 = 0, h02 = 0, h12 = 0;
+  double rho = 0, rho_squared = 0;
   bool usable = false;
 };
+
+/// ρ rounded toward zero to 26 significant bits (its low 27 mantissa bits cleared), for a
+/// positive normal ρ: then ρ·ρ has at most 52 significant bits and is computed exactly.
+inline double short_mantissa(double rho) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &rho, sizeof bits);
+  bits &= ~((std::uint64_t(1) << 27) - 1);
+  std::memcpy(&rho, &bits, sizeof rho);
+  return rho;
+}
+
 inline WorldSphere world_sphere(const Transform& m) {
   WorldSphere s;
   if (m.kind() != TransformKind::rigid && m.kind() != TransformKind::similarity) return s;
@@ -847,8 +863,35 @@ inline WorldSphere world_sphere(const Transform& m) {
   s.h01 = h(0, 1);
   s.h02 = h(0, 2);
   s.h12 = h(1, 2);
+  s.rho = short_mantissa(1 / std::sqrt(s.r.hi));
+  s.rho_squared = s.rho * s.rho;
   s.usable = true;
   return s;
+}
+
+/// g/|g| for a g whose length is known to be near 1/ρ (ρ² = `rho_squared` exactly), without a
+/// square root or a division: with e = |g|²·ρ² − 1, 1/|g| = ρ·(1 + e)^(-1/2) = ρ·(1 − e/2 +
+/// 3e²/8 − 5e³/16 + …), so k = ρ + ρ·e·(3e/8 − 1/2) is 1/|g| to within (5/16)·|e|³ relative,
+/// below 2^-61 for |e| ≤ 2^-20. Roundings (u = 2^-53): |g|² by two FMAs and a product of
+/// positive terms, within 3u of it, so e is within 3u·(1 + e) (its own FMA rounds u·|e|) and k
+/// within 1.5u of ρ·(1 + e)^(-1/2) from that, u more from its final FMA (the correction's own
+/// roundings are u·|e| of it); each component's product rounds once more. So each n_i is
+/// within 3.5u·|ĝ_i| + 2^-61·|ĝ_i| of ĝ = g/|g|, the same 3.5u as unit_vector's root of a sum
+/// within 3u (1.5u) rounded (u), then divided (u). Outside |e| ≤ 2^-20 (or NaN), unit_vector,
+/// out of line and cold: inline, its root and divisions stayed in the hot path's code and the
+/// sphere's rigid accurate query kept its cost (rayform bench, see docs/performance.md). For
+/// world_sphere_hit, whose normal's length is √r to within its point's distance from the
+/// surface. (Also tried on refined_hit's identity and translation sphere normals, |g| = 2,
+/// where its shortcut does not apply: their rows did not move.)
+[[gnu::noinline, gnu::cold]] inline Eigen::Vector3d unit_vector_cold(double x, double y, double z) {
+  return unit_vector({x, y, z});
+}
+RAYFORM_INLINE Eigen::Vector3d unit_normal_near(const Eigen::Vector3d& g, double rho, double rho_squared) {
+  const double squared = std::fma(g[0], g[0], std::fma(g[1], g[1], g[2] * g[2]));
+  const double e = std::fma(squared, rho_squared, -1.0);
+  if (!(std::abs(e) <= 0x1p-20)) return unit_vector_cold(g[0], g[1], g[2]);
+  const double k = std::fma(rho * e, std::fma(0.375, e, -0.5), rho);
+  return {g[0] * k, g[1] * k, g[2] * k};
 }
 
 /// A fast hit `found` on a sphere under a rigid or similarity transform, refined on the
@@ -912,8 +955,10 @@ RAYFORM_INLINE std::optional<Hit> world_sphere_hit(const Instance<Shape>& instan
   const Eigen::Matrix4d& x = m.object_from_world();
   Eigen::Vector3d object_point;
   for (int i = 0; i < 3; ++i) object_point[i] = (x(i, 0) * offset[0] + x(i, 1) * offset[1]) + x(i, 2) * offset[2];
-  const Eigen::Vector3d normal =
-      unit_vector({offset[0] + hw[0], offset[1] + hw[1], offset[2] + hw[2]});
+  // ∇F/2 at the refined point: |·|² = r + wᵀHw to first order there (F = 0 up to its
+  // roundings, and |H_ij| ≤ 2^-40), so unit_normal_near's |e| is about 2^-26 (ρ's) or less.
+  const Eigen::Vector3d normal = unit_normal_near({offset[0] + hw[0], offset[1] + hw[1], offset[2] + hw[2]},
+                                                  sphere.rho, sphere.rho_squared);
   return Hit{t, at(ray, t), normal, object_point};
 }
 
