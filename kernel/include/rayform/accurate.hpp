@@ -982,7 +982,9 @@ struct UnpreparedFaces {};
 /// `faces` or, for UnpreparedFaces, formed here by the same function (so the answers agree bit
 /// for bit), and the object point on `r` at that t, on the face exactly; or, where that
 /// declines, refined_hit. Out of line: inline, the larger intersect_accurate made the plane's
-/// identity query slower (12.6 → 15.0 ns, rayform bench, interleaved).
+/// identity query slower (12.6 → 15.0 ns, rayform bench, interleaved), and inline in the
+/// query's copy for each kind (accurate_query_call), the plane's rigid query went from 1.86×
+/// fast to 2.01–2.15×, the disk's from 1.77–1.80× to 1.94–1.95× (two alternating runs).
 template <class Shape, class Faces>
 [[gnu::noinline]] std::optional<Hit> face_hit_in_world(const Instance<Shape>& instance, const Faces& faces,
                                                        const Ray& ray, const Ray& r, const PartHit& found) {
@@ -1068,8 +1070,8 @@ RAYFORM_INLINE std::optional<Hit> curved_hit(const Instance<Shape>& instance, co
 /// intersect_accurate, with the instance's parts prepared or (null) not. One function for
 /// both: with one for each, GCC stopped inlining the disk's intersect into the prepared one,
 /// and its identity query took 18.9 ns against 15.8 (rayform bench, interleaved). Inline, the
-/// costly paths out of line (intersect_accurate_far, face_hit_in_world); where it is called
-/// rather than inlined, see accurate_query_call.
+/// costly paths out of line (intersect_accurate_far, face_hit_in_world), and itself called out
+/// of line, one copy per transform kind (accurate_query_call).
 template <class Shape>
 RAYFORM_INLINE std::optional<Hit> accurate_query(const Instance<Shape>& instance,
                                                  const PreparedParts<Shape>* prepared, const Ray& ray) {
@@ -1099,14 +1101,17 @@ RAYFORM_INLINE std::optional<Hit> accurate_query(const Instance<Shape>& instance
 }
 
 /// accurate_query out of line, one function for each transform kind, in which every test of
-/// the kind is folded. The curved shapes', the mesh's and the box's queries are called so; the
-/// plane's and the disk's, whose hits are all faces, are inlined into the caller's loop
-/// (rayform bench, interleaved, median of five: the plane's identity query 4.8 → 4.4 ns, its
-/// translation query 6.1 → 5.6; inlined, the sphere's, the cylinder's and the cone's accurate
-/// queries were 5–10% slower, the box's no faster). One function for every kind was 14.5 KB
-/// of code for the sphere (2580 instructions under GCC 12); by kind it is 3.1–7.8 KB each (569
-/// instructions under the identity), and the sphere's identity and translation rows, the cylinder's and the box's rows
-/// are 5–13% faster, the others within noise (rayform bench, docs/performance.md).
+/// the kind is folded; every shape's query is called so. One function for every kind was 14.5
+/// KB of code for the sphere (2580 instructions under GCC 12); by kind it is 3.1–7.8 KB each
+/// (569 instructions under the identity), and the sphere's identity and translation rows, the
+/// cylinder's and the box's rows are 5–13% faster, the others within noise (rayform bench,
+/// docs/performance.md). The plane's and the disk's queries were inlined whole into the
+/// caller until 2026-12-21, as one function with the kind tested at run time (measured then:
+/// the plane's identity query 4.8 → 4.4 ns); by kind, three alternating runs of `rayform
+/// bench --primitive P` on one vCPU, accurate/fast: plane translation 1.89–1.94 → 1.58–1.59,
+/// rigid 1.98–2.01 → 1.81–1.86, similarity 1.98–2.02 → 1.84–1.88, identity and affine within
+/// noise; disk identity 1.61–1.62 → 1.43–1.45, translation 1.60–1.62 → 1.35–1.37, rigid
+/// 1.93–1.95 → 1.79–1.80, affine 1.86–1.93 → 1.79–1.80 (docs/performance.md).
 template <class Shape, TransformKind Kind>
 [[gnu::noinline]] std::optional<Hit> accurate_query_of_kind(const Instance<Shape>& instance,
                                                             const PreparedParts<Shape>* prepared, const Ray& ray) {
@@ -1125,17 +1130,6 @@ RAYFORM_INLINE std::optional<Hit> accurate_query_call(const Instance<Shape>& ins
     case Kind::affine: break;
   }
   return accurate_query_of_kind<Shape, Kind::affine>(instance, prepared, ray);
-}
-template <class Shape>
-inline constexpr bool k_inline_accurate = std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>;
-template <class Shape>
-RAYFORM_INLINE std::optional<Hit> accurate_dispatch(const Instance<Shape>& instance,
-                                                    const PreparedParts<Shape>* prepared, const Ray& ray) {
-  if constexpr (k_inline_accurate<Shape>) {
-    return accurate_query(instance, prepared, ray);
-  } else {
-    return accurate_query_call(instance, prepared, ray);
-  }
 }
 }  // namespace detail
 
@@ -1158,7 +1152,7 @@ RAYFORM_INLINE std::optional<Hit> accurate_dispatch(const Instance<Shape>& insta
 /// hit.
 template <class Shape>
 std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray& ray) {
-  return detail::accurate_dispatch(instance, static_cast<const detail::PreparedParts<Shape>*>(nullptr), ray);
+  return detail::accurate_query_call(instance, static_cast<const detail::PreparedParts<Shape>*>(nullptr), ray);
 }
 
 /// An instance prepared for accurate queries: the world-space planes of its shape's faces
@@ -1179,7 +1173,7 @@ AccurateInstance<Shape> prepare_accurate(const Instance<Shape>& instance) {
 }
 template <class Shape>
 std::optional<Hit> intersect_accurate(const AccurateInstance<Shape>& prepared, const Ray& ray) {
-  return detail::accurate_dispatch(prepared.instance, &prepared.parts, ray);
+  return detail::accurate_query_call(prepared.instance, &prepared.parts, ray);
 }
 
 }  // namespace rayform
