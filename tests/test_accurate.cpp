@@ -260,6 +260,76 @@ TEST_CASE("Accurate, the world sphere's normal normalised by its known length: w
   REQUIRE(abs(Big(sphere.rho) * sqrt(Big(sphere.r.hi)) - 1) <= 0x1p-25);
 }
 
+TEST_CASE("Accurate, the cylinder's and the cone's side normals normalised by their known length",
+          "[accurate][reference]") {
+  // detail::side_normal: under identity, translation, rigid and similarity transforms the side
+  // normal A·g (g under identity and translation) has length 2/ρ_s (the cylinder) or
+  // √5·|w|/ρ_s (the cone, w = (1 − z)/2) at the refined point, to within its distance from
+  // the surface, so unit_normal_near's series applies with ρ from side_rho. Benign rays placed
+  // by each kind; on every side hit: the near path taken (|e| ≤ 2^-20: it fails with the
+  // cone's √5 left out), the hit's normal that path's answer bit for bit, each component
+  // within unit_normal_near's (3.5u + 2^-61)·|ŵ_i| of ŵ = w/|w| in 100-digit arithmetic, and
+  // the hit faithful against the reference. A similarity of scale 10¹⁴⁰ (s² beyond 2^900) and
+  // an affine transform keep the root and divisions: side_scale is 0 there.
+  using Big = boost::multiprecision::cpp_bin_float_100;
+  const double u = unit_roundoff<double>;
+  const cases::Evaluator accurate = cases::evaluator("accurate");
+  const Transform rotation = Transform::rotate_z(0.7) * Transform::rotate_y(-2.1) * Transform::rotate_x(1.3);
+  const Transform move = Transform::translate({3.25, -7.5, 1e3 / 3});
+  const std::vector<Transform> transforms = {
+      Transform(), move, move * rotation, move * rotation * Transform::scale({2.5, 2.5, 2.5}),
+      move * rotation * Transform::scale({-3, -3, -3}), rotation * Transform::scale({1e-7, 1e-7, 1e-7}),
+      rotation * Transform::scale({1e140, 1e140, 1e140}), move * rotation * Transform::scale({2, 0.5, 3})};
+  for (const std::string shape : {"cylinder", "cone"}) {
+    const bool cone = shape == "cone";
+    for (const Transform& m : transforms) {
+      const double scale = detail::side_scale(m);
+      const bool shortcut = m.kind() != TransformKind::affine &&
+                            m.world_from_object().col(0).head<3>().squaredNorm() <= 0x1p900;
+      CAPTURE(shape, to_string(m.kind()), m.world_from_object(), scale);
+      REQUIRE((scale != 0) == shortcut);
+      if (m.kind() == TransformKind::similarity && shortcut) {
+        const Eigen::Vector3d column = m.world_from_object().col(0).head<3>();
+        REQUIRE(Big(scale) * Big(scale) == Big(scale * scale));
+        REQUIRE(abs(Big(scale) * sqrt(Big(column.squaredNorm())) - 1) <= 0x1p-25);
+      } else if (shortcut) {
+        REQUIRE(scale == 1);
+      }
+      long sides = 0;
+      for (const cases::Case& benign : cases::suite_cases("benign", shape, 200, 20261222)) {
+        const cases::Case c = placed(benign, m);
+        CAPTURE(c.id.dump(), c.ray.origin.transpose(), c.ray.direction.transpose());
+        const std::optional<Hit> hit = require_faithful(accurate, c).hit;
+        REQUIRE(identical(cone ? intersect_accurate(prepare_accurate(Instance<Cone>{Cone{}, m}), c.ray)
+                               : intersect_accurate(prepare_accurate(Instance<Cylinder>{Cylinder{}, m}), c.ray),
+                          hit));
+        if (!hit) continue;
+        const Eigen::Vector3d& p = hit->object_point;
+        const bool side = cone ? p.z() > -1 + 1e-9 : std::abs(p.z()) < 1 - 1e-9;
+        if (!side || !shortcut) continue;
+        ++sides;
+        const Eigen::Vector3d g(2 * p.x(), 2 * p.y(), cone ? (1 - p.z()) / 2 : 0.0);
+        const Eigen::Vector3d w = m.kind() == TransformKind::identity || m.kind() == TransformKind::translation
+                                      ? g
+                                      : apply_linear(m.world_from_object(), g);
+        const double rho = cone ? detail::side_rho<Cone>(g, scale) : detail::side_rho<Cylinder>(g, scale);
+        const double k = detail::reciprocal_length_near(w, rho, rho * rho);
+        CAPTURE(g.transpose(), w.transpose(), rho);
+        REQUIRE(!std::isnan(k));
+        const Eigen::Vector3d n(w[0] * k, w[1] * k, w[2] * k);
+        REQUIRE(std::memcmp(n.data(), hit->normal.data(), sizeof(double) * 3) == 0);
+        const Big length = sqrt(Big(w[0]) * Big(w[0]) + Big(w[1]) * Big(w[1]) + Big(w[2]) * Big(w[2]));
+        for (int i = 0; i < 3; ++i) {
+          const Big exact = Big(w[i]) / length;
+          CAPTURE(i);
+          REQUIRE(abs(Big(n[i]) - exact) <= (3.5 * u + 0x1p-61) * abs(exact));
+        }
+      }
+      if (shortcut) CHECK(sides >= 40);  // coverage only: about half the rays hit, most on the side
+    }
+  }
+}
+
 TEST_CASE("Accurate, prepared instances answer as unprepared ones, bit for bit", "[accurate]") {
   // prepare_accurate forms the face planes once; an unprepared instance forms the hit face's
   // plane by the same function on every face hit. Every family, the ill-conditioned ones

@@ -398,6 +398,93 @@ inline InverseTranspose inverse_transpose(const Transform& m) {
   return it;
 }
 
+/// ρ rounded toward zero to 26 significant bits (its low 27 mantissa bits cleared), for a
+/// positive normal ρ: then ρ·ρ has at most 52 significant bits and is computed exactly.
+inline double short_mantissa(double rho) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &rho, sizeof bits);
+  bits &= ~((std::uint64_t(1) << 27) - 1);
+  std::memcpy(&rho, &bits, sizeof rho);
+  return rho;
+}
+
+/// g/|g| for a g whose length is known to be near 1/ρ (ρ² = `rho_squared` exactly), without a
+/// square root or a division: with e = |g|²·ρ² − 1, 1/|g| = ρ·(1 + e)^(-1/2) = ρ·(1 − e/2 +
+/// 3e²/8 − 5e³/16 + …), so k = ρ + ρ·e·(3e/8 − 1/2) is 1/|g| to within (5/16)·|e|³ relative,
+/// below 2^-61 for |e| ≤ 2^-20. Roundings (u = 2^-53): |g|² by two FMAs and a product of
+/// positive terms, within 3u of it, so e is within 3u·(1 + e) (its own FMA rounds u·|e|) and k
+/// within 1.5u of ρ·(1 + e)^(-1/2) from that, u more from its final FMA (the correction's own
+/// roundings are u·|e| of it); each component's product rounds once more. So each n_i is
+/// within 3.5u·|ĝ_i| + 2^-61·|ĝ_i| of ĝ = g/|g|, the same 3.5u as unit_vector's root of a sum
+/// within 3u (1.5u) rounded (u), then divided (u). Outside |e| ≤ 2^-20 (or NaN), unit_vector,
+/// out of line and cold: inline, its root and divisions stayed in the hot path's code and the
+/// sphere's rigid accurate query kept its cost (rayform bench, see docs/performance.md). For
+/// world_sphere_hit, whose normal's length is √r to within its point's distance from the
+/// surface. (Also tried on refined_hit's identity and translation sphere normals, |g| = 2,
+/// where its shortcut does not apply: their rows did not move.)
+[[gnu::noinline, gnu::cold]] inline Eigen::Vector3d unit_vector_cold(double x, double y, double z) {
+  return unit_vector({x, y, z});
+}
+/// unit_normal_near's k, or NaN where |e| ≤ 2^-20 fails.
+RAYFORM_INLINE double reciprocal_length_near(const Eigen::Vector3d& g, double rho, double rho_squared) {
+  const double squared = std::fma(g[0], g[0], std::fma(g[1], g[1], g[2] * g[2]));
+  const double e = std::fma(squared, rho_squared, -1.0);
+  if (!(std::abs(e) <= 0x1p-20)) return std::numeric_limits<double>::quiet_NaN();
+  return std::fma(rho * e, std::fma(0.375, e, -0.5), rho);
+}
+RAYFORM_INLINE Eigen::Vector3d unit_normal_near(const Eigen::Vector3d& g, double rho, double rho_squared) {
+  const double k = reciprocal_length_near(g, rho, rho_squared);
+  if (std::isnan(k)) return unit_vector_cold(g[0], g[1], g[2]);
+  return {g[0] * k, g[1] * k, g[2] * k};
+}
+
+/// The cylinder's and the cone's side normals under identity, translation, rigid and
+/// similarity transforms, normalised by unit_normal_near's series rather than a square root
+/// and three divisions, from a length known in advance. The world normal is w = A·g (g itself
+/// under identity and translation; A ∝ an orthogonal matrix, so A⁻ᵀ·g points the same way) for
+/// the part's gradient g at the refined object point p, and |A·g| = s·|g| with s² = (AᵀA)₀₀
+/// (1 for rigid, identity and translation: A is orthogonal to within 16u) to within about 16u.
+/// On the side, where the part's function F is about 0:
+/// - the cylinder's g = (2x, 2y, 0) has |g|² = 4(x² + y²) = 4 + 4F, so ρ = ρ_s/2;
+/// - the cone's g = (2x, 2y, w), w = (1 − z)/2, has |g|² = 4(x² + y²) + w² = 5w² + 4F, so
+///   ρ = ρ_s/(√5·|w|), one division, rounded to 26 bits (short_mantissa);
+/// with ρ_s = 1/s to 26 bits (side_scale). Whatever ρ is, the answer is right: unit_normal_near's
+/// bound holds for any g and any ρ with ρ² exact, and a ρ that misses (|e| > 2^-20: a point
+/// off the surface, the cone's apex, where g is the fast kernel's normal) gives the previous
+/// normalisation, out of line. ρ is kept within [2^-460, 2^460], so that |g|² within 2^-20 of
+/// 1/ρ² neither overflows nor leaves the normal range, where unit_normal_near's 3u for |g|²
+/// would not hold; outside it, the previous normalisation. Measured in docs/performance.md.
+inline double side_scale(const Transform& m) {
+  if (m.kind() != TransformKind::similarity) return m.kind() == TransformKind::affine ? 0.0 : 1.0;
+  const Eigen::Matrix4d& f = m.world_from_object();
+  const double squared = std::fma(f(0, 0), f(0, 0), std::fma(f(1, 0), f(1, 0), f(2, 0) * f(2, 0)));
+  return squared >= 0x1p-900 && squared <= 0x1p900 ? short_mantissa(1 / std::sqrt(squared)) : 0.0;
+}
+template <class Shape>
+RAYFORM_INLINE double side_rho(const Eigen::Vector3d& g, double scale) {
+  if constexpr (std::is_same_v<Shape, Cone>) {
+    return short_mantissa(scale * 0.44721359549995793928 / std::abs(g[2]));  // 1/√5 rounded
+  } else {
+    return scale / 2;
+  }
+}
+[[gnu::noinline, gnu::cold]] inline Eigen::Vector3d normal_to_world_cold(const Transform& m, double x, double y,
+                                                                          double z) {
+  return normal_to_world_inline(m, Eigen::Vector3d(x, y, z));
+}
+template <class Shape>
+RAYFORM_INLINE Eigen::Vector3d side_normal(const Transform& m, const Eigen::Vector3d& g, double scale) {
+  const double rho = side_rho<Shape>(g, scale);
+  if (rho >= 0x1p-460 && rho <= 0x1p460) {
+    const Eigen::Vector3d w = m.kind() == TransformKind::identity || m.kind() == TransformKind::translation
+                                  ? g
+                                  : apply_linear(m.world_from_object(), g);
+    const double k = reciprocal_length_near(w, rho, rho * rho);
+    if (!std::isnan(k)) return {w[0] * k, w[1] * k, w[2] * k};
+  }
+  return normal_to_world_cold(m, g[0], g[1], g[2]);
+}
+
 /// At most this many Newton steps (refined_hit): each past the first runs only while the last
 /// moved s by more than 2^-32 of it, and from a fast t off by e the errors go as e_{k+1} =
 /// C·e_k² (relative, C ≤ 512: see refined_hit), so four take e = 10⁻⁵ to below 2^-55.
@@ -411,12 +498,15 @@ inline constexpr int k_newton_steps = 4;
 /// may be far from u of hi (object_point_pair's under linear transforms; see slope_off). The
 /// normal is the part's gradient at the refined point, taken to the world by the inverse
 /// transpose (inverse_transpose, or a solve against Aᵀ with refinement for sheared affine
-/// transforms). Should the refined t leave (t_min, t_max) (a hit within rounding of a bound),
+/// transforms), normalised; the cylinder's and the cone's sides under the other kinds by their
+/// known length (side_normal, with `prepared_scale` from prepare_accurate, or −1 to form it
+/// here: the same value). Should the refined t leave (t_min, t_max) (a hit within rounding of a bound),
 /// the fast answer is returned instead.
 template <bool Unnormalised, class Shape>
 RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, const Ray& ray, const PartHit& found,
                                               Vector3Pair p, const Vector3Pair& direction, DoubleDouble shift,
-                                              const InverseTranspose* prepared_inverse = nullptr) {
+                                              const InverseTranspose* prepared_inverse = nullptr,
+                                              double prepared_scale = -1) {
   const Transform& m = instance.world_from_object;
   const Eigen::Vector3d& v = direction.hi;
   const double s0 = found.hit.t;
@@ -497,6 +587,14 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
       // n/|n| rounded comes, and the square root and division are saved.
       const double squared = dot3(object_point, object_point);
       if (std::abs(squared - 1) <= 0x1p-52) return Hit{t, at(ray, t), object_point, object_point};
+    }
+  }
+  if constexpr (std::is_same_v<Shape, Cylinder> || std::is_same_v<Shape, Cone>) {
+    if (m.kind() != TransformKind::affine && found.kind != PartKind::face) {
+      const double scale = m.kind() != TransformKind::similarity ? 1.0
+                           : prepared_scale >= 0                    ? prepared_scale
+                                                                    : side_scale(m);
+      if (scale != 0) return Hit{t, at(ray, t), side_normal<Shape>(m, g, scale), object_point};
     }
   }
   if (m.kind() != TransformKind::affine) return Hit{t, at(ray, t), normal_to_world_inline(m, g), object_point};
@@ -817,16 +915,6 @@ struct WorldSphere {
   bool usable = false;
 };
 
-/// ρ rounded toward zero to 26 significant bits (its low 27 mantissa bits cleared), for a
-/// positive normal ρ: then ρ·ρ has at most 52 significant bits and is computed exactly.
-inline double short_mantissa(double rho) {
-  std::uint64_t bits = 0;
-  std::memcpy(&bits, &rho, sizeof bits);
-  bits &= ~((std::uint64_t(1) << 27) - 1);
-  std::memcpy(&rho, &bits, sizeof rho);
-  return rho;
-}
-
 inline WorldSphere world_sphere(const Transform& m) {
   WorldSphere s;
   if (m.kind() != TransformKind::rigid && m.kind() != TransformKind::similarity) return s;
@@ -867,31 +955,6 @@ inline WorldSphere world_sphere(const Transform& m) {
   s.rho_squared = s.rho * s.rho;
   s.usable = true;
   return s;
-}
-
-/// g/|g| for a g whose length is known to be near 1/ρ (ρ² = `rho_squared` exactly), without a
-/// square root or a division: with e = |g|²·ρ² − 1, 1/|g| = ρ·(1 + e)^(-1/2) = ρ·(1 − e/2 +
-/// 3e²/8 − 5e³/16 + …), so k = ρ + ρ·e·(3e/8 − 1/2) is 1/|g| to within (5/16)·|e|³ relative,
-/// below 2^-61 for |e| ≤ 2^-20. Roundings (u = 2^-53): |g|² by two FMAs and a product of
-/// positive terms, within 3u of it, so e is within 3u·(1 + e) (its own FMA rounds u·|e|) and k
-/// within 1.5u of ρ·(1 + e)^(-1/2) from that, u more from its final FMA (the correction's own
-/// roundings are u·|e| of it); each component's product rounds once more. So each n_i is
-/// within 3.5u·|ĝ_i| + 2^-61·|ĝ_i| of ĝ = g/|g|, the same 3.5u as unit_vector's root of a sum
-/// within 3u (1.5u) rounded (u), then divided (u). Outside |e| ≤ 2^-20 (or NaN), unit_vector,
-/// out of line and cold: inline, its root and divisions stayed in the hot path's code and the
-/// sphere's rigid accurate query kept its cost (rayform bench, see docs/performance.md). For
-/// world_sphere_hit, whose normal's length is √r to within its point's distance from the
-/// surface. (Also tried on refined_hit's identity and translation sphere normals, |g| = 2,
-/// where its shortcut does not apply: their rows did not move.)
-[[gnu::noinline, gnu::cold]] inline Eigen::Vector3d unit_vector_cold(double x, double y, double z) {
-  return unit_vector({x, y, z});
-}
-RAYFORM_INLINE Eigen::Vector3d unit_normal_near(const Eigen::Vector3d& g, double rho, double rho_squared) {
-  const double squared = std::fma(g[0], g[0], std::fma(g[1], g[1], g[2] * g[2]));
-  const double e = std::fma(squared, rho_squared, -1.0);
-  if (!(std::abs(e) <= 0x1p-20)) return unit_vector_cold(g[0], g[1], g[2]);
-  const double k = std::fma(rho * e, std::fma(0.375, e, -0.5), rho);
-  return {g[0] * k, g[1] * k, g[2] * k};
 }
 
 /// A fast hit `found` on a sphere under a rigid or similarity transform, refined on the
@@ -1026,14 +1089,16 @@ template <class Shape, class Faces>
 
 /// What prepare_accurate forms once per instance: its shape's face planes (face_planes), for
 /// the sphere its world-space quadric (world_sphere; an empty struct for other shapes), the
-/// inverse transpose of an affine A with orthogonal columns (inverse_transpose) and whether A
-/// is ill-conditioned (ill_conditioned).
+/// inverse transpose of an affine A with orthogonal columns (inverse_transpose), a
+/// similarity's 1/s for the side normals (side_scale) and whether A is ill-conditioned
+/// (ill_conditioned).
 struct NoWorldSphere {};
 template <class Shape>
 struct PreparedParts {
   FacePlanes<Shape> faces;
   std::conditional_t<std::is_same_v<Shape, Sphere>, WorldSphere, NoWorldSphere> sphere;
   InverseTranspose inverse;
+  double side_scale = 0;  // side_scale(m): the cylinder's and the cone's side normals
   bool ill_conditioned = false;
 };
 template <class Shape>
@@ -1042,6 +1107,7 @@ PreparedParts<Shape> prepared_parts(const Transform& m) {
   parts.faces = face_planes<Shape>(m);
   if constexpr (std::is_same_v<Shape, Sphere>) parts.sphere = world_sphere(m);
   parts.inverse = inverse_transpose(m);
+  parts.side_scale = side_scale(m);
   parts.ill_conditioned = ill_conditioned(m);
   return parts;
 }
@@ -1064,7 +1130,7 @@ RAYFORM_INLINE std::optional<Hit> curved_hit(const Instance<Shape>& instance, co
     return refined_hit<false>(instance, ray, found, object_point_pair(m, ray, found.hit.t, r), direction, {0, 0});
   }
   return refined_hit<true>(instance, ray, found, object_point_pair(m, ray, found.hit.t, r), direction, {0, 0},
-                           prepared ? &prepared->inverse : nullptr);
+                           prepared ? &prepared->inverse : nullptr, prepared ? prepared->side_scale : -1);
 }
 
 /// intersect_accurate, with the instance's parts prepared or (null) not. One function for
@@ -1158,7 +1224,8 @@ std::optional<Hit> intersect_accurate(const Instance<Shape>& instance, const Ray
 /// An instance prepared for accurate queries: the world-space planes of its shape's faces
 /// (detail::face_plane: a cross product of two of A's columns and det A, as pairs), the
 /// sphere's world-space quadric under rigid and similarity transforms (detail::world_sphere),
-/// the normals' inverse transpose under affine transforms (detail::inverse_transpose) and
+/// the normals' inverse transpose under affine transforms (detail::inverse_transpose), a
+/// similarity's scale for the cylinder's and the cone's side normals (detail::side_scale) and
 /// whether A is too ill-conditioned for the fast object ray to decide (detail::ill_conditioned),
 /// formed once, here, rather than on every hit or query. Its answers are those of the
 /// unprepared instance, bit for bit.
