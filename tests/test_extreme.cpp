@@ -455,6 +455,28 @@ TEST_CASE("Extreme, a ray from the cone's apex along its axis: certified decides
   CHECK(answers.certified.hit->t > 0);
 }
 
+TEST_CASE("Extreme, a ray from the cone's apex along its axis whose |v_w|² overflows: certified does not decide on ∞", "[extreme][reference]") {
+  // Found by the fuzz target (fuzz/corpus/kernel/cone-apex-overflowed-a): the untransformed
+  // cone, a ray from ε = 1.7e-77 off the apex in the apex plane z = 1, along −z at
+  // 2.68e154 with t_min 1.7e-307. v_w = −v_z/2 = 1.3407807929942597e154 is just above
+  // √(largest double), so the cone filter's ã = |v_xy|² − v_w² is −∞ while its bound E_a
+  // stayed finite; its root q̃/ã came out 0 with a bound of 2^-1040, and the filter decided the
+  // base at t = 2/|v_z| = 7.5e-155. The exact line enters the cone at t = ε/v_w = 1.3e-231,
+  // inside (t_min, t_max). Now bounded_roots refuses an infinite ã and the ball filter or the
+  // rationals decide. (The ray is outside the fast and accurate modes' range.)
+  const Ray ray{{0, 1.727233711018889e-77, 1}, {0, 5.781135821515401e-274, -2.6815615859885194e+154},
+                1.724432240343081e-307, std::numeric_limits<double>::infinity()};
+  const detail::StaticFilter filter = detail::cone_static_filter(ray, 0, 0);
+  CHECK(filter.outcome == detail::StaticFilter::Outcome::undecided);
+  const CertifiedAnswer certified = intersect_certified(Instance<Cone>{Cone{}, Transform()}, ray);
+  const reference::Answer exact = cases::exact_answer({nullptr, cases::AnyShape{Cone{}}, Transform(), ray});
+  REQUIRE(exact.hit.has_value());
+  REQUIRE(certified.hit.has_value());
+  CHECK(certified.t_lo <= exact.hit->t_floor);
+  CHECK(certified.t_hi >= exact.hit->t_ceil);
+  CHECK(certified.hit->t < 1e-230);  // the side at 1.3e-231, not the base at 7.5e-155
+}
+
 TEST_CASE("Extreme, exact rays from 2^66 to 2^128 object units: the accurate far path stays faithful", "[extreme][reference]") {
   // One recentring step s = −o·v/(v·v), rounded, leaves about u of the origin's offset along
   // the ray: from 2^n object units, 2^(n−53). The steps now repeat while the last moved the

@@ -383,7 +383,13 @@ RAYFORM_INLINE int decided_extreme(BoundedCrossing a, BoundedCrossing b, bool ta
 /// (the caller's checks), as the sphere's: √D̃ within E_s = E_D·(1 + u)/√D̃ + 2u·√D̃,
 /// q̃ = −(b̃ + σ√D̃) within E_q = E_b + E_s + 2u·|q̃| (|q̃| ≥ 2E_q keeps its sign), the roots q̃/ã
 /// and c̃/q̃ by quotient_error. Their order must be decided (their enclosures apart), as the
-/// kernel orders them by value, and both finite. False otherwise.
+/// kernel orders them by value, and both finite. False otherwise, and for an infinite ã: the
+/// bounds hold for the computed doubles only where nothing overflowed, and ã = −∞ (an
+/// overflowed square) with a finite E_a makes q̃/ã = 0 with a bound of 2^-1040. The fuzz
+/// target's cone (fuzz/corpus/kernel/cone-apex-overflowed-a): a ray from 1.7e-77 off the apex
+/// along −z at 2.7e154, whose ṽ_w² = (1.3407807929942597e154)² rounds to ∞ while its 1-norm
+/// bound 4u·n_v·n_v, evaluated left to right, stays finite; the filter decided the base at
+/// t = 7.5e-155 where the exact hit is the side at 1.3e-231.
 RAYFORM_INLINE bool bounded_roots(double a, double b, double c, double discriminant, double e_a, double e_b,
                                   double e_c, double e_d, BoundedCrossing& near, BoundedCrossing& far) {
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
@@ -401,7 +407,8 @@ RAYFORM_INLINE bool bounded_roots(double a, double b, double c, double discrimin
   near = {roots.near, first ? e0 : e1};
   far = {roots.far, first ? e1 : e0};
   return exceeds(far.t, far.e, near.t, near.e) && std::abs(near.t) < k_infinity &&
-         std::abs(far.t) < k_infinity && far.e < k_infinity;  // the exact order too; no overflow
+         std::abs(far.t) < k_infinity && far.e < k_infinity &&  // the exact order too; no overflow
+         std::abs(a) < k_infinity;
 }
 
 /// The interval on which the exact line lies in the slab −1 ≤ z ≤ 1: `in` and `out` as the
