@@ -291,7 +291,9 @@ TEST_CASE("Accurate, the cylinder's and the cone's side normals normalised by th
       if (m.kind() == TransformKind::similarity && shortcut) {
         const Eigen::Vector3d column = m.world_from_object().col(0).head<3>();
         REQUIRE(Big(scale) * Big(scale) == Big(scale * scale));
-        REQUIRE(abs(Big(scale) * sqrt(Big(column.squaredNorm())) - 1) <= 0x1p-25);
+        // Truncated to 26 bits: below 2^-25 relative; the sum of squares (FMAs, within 2u),
+        // its root and the division round about 3u more.
+        REQUIRE(abs(Big(scale) * sqrt(Big(column.squaredNorm())) - 1) <= 0x1p-25 + 4 * u);
       } else if (shortcut) {
         REQUIRE(scale == 1);
       }
