@@ -280,7 +280,12 @@ inline std::optional<PartHit> part_hit(const Cylinder& s, const Ray& r) {
   if (h->normal.z() != 0) return face_hit(*h, 2, h->normal.z(), 1);  // a cap: (0, 0, ±1)
   return part_of(*h, PartKind::cylinder_side);
 }
-inline std::optional<PartHit> part_hit(const Cone& s, const Ray& r) {
+/// The cone's, with Cone::intersect inlined into it (flatten) and itself into the accurate
+/// query: GCC 12 otherwise kept it one out-of-line call per query, the hit returned through
+/// memory and the query's live values spilled around the call (callgrind, a scratch loop of
+/// rigid cones: 450 → 407 instructions per query). Cone::intersect itself is left as it was:
+/// forced inline everywhere, it made the fast cone's loop slower (docs/performance.md).
+[[gnu::flatten]] RAYFORM_INLINE std::optional<PartHit> part_hit(const Cone& s, const Ray& r) {
   const auto h = s.intersect(r);
   if (!h) return std::nullopt;
   if (h->normal == Eigen::Vector3d(0, 0, -1)) return face_hit(*h, 2, -1, 1);  // the base
