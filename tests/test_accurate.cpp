@@ -332,6 +332,85 @@ TEST_CASE("Accurate, the cylinder's and the cone's side normals normalised by th
   }
 }
 
+TEST_CASE("Accurate, affine hits' normals normalised by the length at the fast point", "[accurate][reference]") {
+  // detail::affine_normal_rho: under an affine A with orthogonal columns the world normal
+  // w = N·g (N = inverse_transpose's A⁻ᵀ, g the part's gradient at the refined point) is
+  // normalised by unit_normal_near's series with ρ = 1/|N·g₀| from the fast point y₀ (26
+  // bits), formed before the Newton steps. Benign rays of the sphere, the cylinder and the
+  // cone under two such transforms; on every curved hit: ρ formed again from y₀ (the fast
+  // kernel's root on the kernel's object ray), the near path taken (|e| ≤ 2^-20), the hit's
+  // normal that path's answer bit for bit, each component within (3.5u + 2^-61)·|ŵ_i| of
+  // ŵ = w/|w| in 100-digit arithmetic, prepared against unprepared bit for bit, and the hit
+  // faithful against the reference. With the path disabled the bit-for-bit check fails on
+  // some hits (counted below: the root and divisions round differently). A sheared A (N not
+  // usable) keeps the solve and the root: only faithfulness and preparation are checked there.
+  using Big = boost::multiprecision::cpp_bin_float_100;
+  const double u = unit_roundoff<double>;
+  const cases::Evaluator accurate = cases::evaluator("accurate");
+  const Transform rotation = Transform::rotate_z(0.7) * Transform::rotate_y(-2.1) * Transform::rotate_x(1.3);
+  const Transform move = Transform::translate({3.25, -7.5, 1e3 / 3});
+  Eigen::Matrix4d shear = Eigen::Matrix4d::Identity();
+  shear(0, 1) = 0.75;
+  const std::vector<Transform> transforms = {move * rotation * Transform::scale({2, 0.5, 3}),
+                                             rotation * Transform::scale({1e-3, 4e-3, 2e-3}),
+                                             move * Transform::from_matrix(shear) * Transform::scale({2, 0.5, 3})};
+  for (const std::string shape : {"sphere", "cylinder", "cone"}) {
+    for (const Transform& m : transforms) {
+      REQUIRE(m.kind() == TransformKind::affine);
+      const detail::InverseTranspose inverse = detail::inverse_transpose(m);
+      CAPTURE(shape, m.world_from_object(), inverse.usable);
+      long curved = 0, differs = 0;
+      for (const cases::Case& benign : cases::suite_cases("benign", shape, 200, 20261223)) {
+        const cases::Case c = placed(benign, m);
+        CAPTURE(c.id.dump(), c.ray.origin.transpose(), c.ray.direction.transpose());
+        const std::optional<Hit> hit = require_faithful(accurate, c).hit;
+        std::optional<ObjectHit<double>> fast;
+        const Ray r = to_object_space(m, c.ray);
+        std::visit(
+            [&](const auto& s) {
+              const Instance instance{s, m};
+              REQUIRE(identical(intersect_accurate(prepare_accurate(instance), c.ray), hit));
+              REQUIRE(identical(intersect_accurate(instance, c.ray), hit));
+              if constexpr (!std::is_same_v<std::decay_t<decltype(s)>, Mesh>) fast = s.intersect(r);
+            },
+            c.shape);
+        if (!hit || !fast || !inverse.usable) continue;
+        const auto gradient = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+          if (shape == "sphere") return 2 * p;
+          if (shape == "cylinder") return {2 * p.x(), 2 * p.y(), 0};
+          return {2 * p.x(), 2 * p.y(), (1 - p.z()) / 2};
+        };
+        const Eigen::Vector3d& p = hit->object_point;
+        const bool on_side = shape == "sphere" || (shape == "cylinder" ? std::abs(p.z()) < 1 - 1e-9 : p.z() > -1 + 1e-9);
+        if (!on_side) continue;
+        ++curved;
+        const Eigen::Vector3d g = gradient(p), g0 = gradient(at(r, fast->t));
+        Eigen::Vector3d w;
+        for (int i = 0; i < 3; ++i) w[i] = (inverse.n(i, 0) * g[0] + inverse.n(i, 1) * g[1]) + inverse.n(i, 2) * g[2];
+        const double rho = detail::affine_normal_rho(inverse.n, g0);
+        REQUIRE(Big(rho) * Big(rho) == Big(rho * rho));
+        const double k = detail::reciprocal_length_near(w, rho, rho * rho);
+        CAPTURE(g.transpose(), g0.transpose(), w.transpose(), rho);
+        REQUIRE(!std::isnan(k));
+        const Eigen::Vector3d n(w[0] * k, w[1] * k, w[2] * k);
+        REQUIRE(std::memcmp(n.data(), hit->normal.data(), sizeof(double) * 3) == 0);
+        const Eigen::Vector3d rooted = unit_vector(w);
+        if (std::memcmp(rooted.data(), n.data(), sizeof(double) * 3) != 0) ++differs;
+        const Big length = sqrt(Big(w[0]) * Big(w[0]) + Big(w[1]) * Big(w[1]) + Big(w[2]) * Big(w[2]));
+        for (int i = 0; i < 3; ++i) {
+          const Big exact = Big(w[i]) / length;
+          CAPTURE(i);
+          REQUIRE(abs(Big(n[i]) - exact) <= (3.5 * u + 0x1p-61) * abs(exact));
+        }
+      }
+      if (inverse.usable) {
+        CHECK(curved >= 40);  // coverage only: about half the rays hit, most on the curved part
+        CHECK(differs >= 1);  // the series' roundings are not the root's on every hit
+      }
+    }
+  }
+}
+
 TEST_CASE("Accurate, prepared instances answer as unprepared ones, bit for bit", "[accurate]") {
   // prepare_accurate forms the face planes once; an unprepared instance forms the hit face's
   // plane by the same function on every face hit. Every family, the ill-conditioned ones

@@ -490,6 +490,23 @@ RAYFORM_INLINE Eigen::Vector3d side_normal(const Transform& m, const Eigen::Vect
   return normal_to_world_cold(m, g[0], g[1], g[2]);
 }
 
+/// The ρ for an affine hit's world normal w = N·g (N = inverse_transpose's A⁻ᵀ), taken from
+/// the fast point's gradient g₀ before the Newton steps: ρ = 1/|N·g₀| rounded to 26 bits
+/// (short_mantissa), so ρ² is exact, or NaN outside [2^-460, 2^460] (as side_normal's). The
+/// refined point is off y₀ by the fast object ray's error and the Newton step, about κ·u
+/// times the object-space coordinates (about 10⁻¹² of the object's size or less on the benign
+/// rays: κ ≤ 100, coordinates below 200), so |N·g|·ρ is 1 to within about 2^-25, and
+/// unit_normal_near's series normalises w to its 3.5u per component, the bound of the root
+/// and three divisions it replaces, whose latency no longer ends the hit's chain: the root and
+/// the division of ρ run beside the refinement. Where the refined g moved more (|e| > 2^-20:
+/// an ill-conditioned A, a point off the surface), the root and divisions, as before.
+RAYFORM_INLINE double affine_normal_rho(const Eigen::Matrix3d& n, const Eigen::Vector3d& g0) {
+  Eigen::Vector3d w;
+  for (int i = 0; i < 3; ++i) w[i] = (n(i, 0) * g0[0] + n(i, 1) * g0[1]) + n(i, 2) * g0[2];
+  const double rho = 1 / std::sqrt(dot3(w, w));
+  return rho >= 0x1p-460 && rho <= 0x1p460 ? short_mantissa(rho) : std::numeric_limits<double>::quiet_NaN();
+}
+
 /// At most this many Newton steps (refined_hit): each past the first runs only while the last
 /// moved s by more than 2^-32 of it, and from a fast t off by e the errors go as e_{k+1} =
 /// C·e_k² (relative, C ≤ 512: see refined_hit), so four take e = 10⁻⁵ to below 2^-55.
@@ -505,7 +522,8 @@ inline constexpr int k_newton_steps = 4;
 /// transpose (inverse_transpose, or a solve against Aᵀ with refinement for sheared affine
 /// transforms), normalised; the cylinder's and the cone's sides under the other kinds by their
 /// known length (side_normal, with `prepared_scale` from prepare_accurate, or −1 to form it
-/// here: the same value). Should the refined t leave (t_min, t_max) (a hit within rounding of a bound),
+/// here: the same value), and every part under an affine transform with a usable N by the
+/// length at the fast point (affine_normal_rho). Should the refined t leave (t_min, t_max) (a hit within rounding of a bound),
 /// the fast answer is returned instead.
 template <bool Unnormalised, class Shape>
 RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, const Ray& ray, const PartHit& found,
@@ -516,6 +534,19 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   const Eigen::Vector3d& v = direction.hi;
   const double s0 = found.hit.t;
   const auto general = general_part(instance.shape, found);
+  // Affine: N (prepared, or formed here by the same function, so the answers agree bit for
+  // bit) and, from the fast point's gradient, the ρ that normalises the normal at the end
+  // (affine_normal_rho), off the Newton steps' chain.
+  InverseTranspose formed;
+  const InverseTranspose* inverse = prepared_inverse;
+  double rho = std::numeric_limits<double>::quiet_NaN();
+  if (m.kind() == TransformKind::affine) {
+    if (!inverse) {
+      formed = inverse_transpose(m);
+      inverse = &formed;
+    }
+    if (inverse->usable) rho = affine_normal_rho(inverse->n, part_gradient(general, found, p.hi));
+  }
   double slope = 0;
   const auto newton_step = [&]() RAYFORM_INLINE_LAMBDA {
     // The reciprocal of the slope first: it does not wait for the residual's longer chain,
@@ -603,24 +634,22 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
     }
   }
   if (m.kind() != TransformKind::affine) return Hit{t, at(ray, t), normal_to_world_inline(m, g), object_point};
-  const auto affine_hit = [&](const InverseTranspose& inverse) RAYFORM_INLINE_LAMBDA {
-    Eigen::Vector3d w;
-    if (inverse.usable) {
-      const Eigen::Matrix3d& n = inverse.n;
-      for (int i = 0; i < 3; ++i) w[i] = (n(i, 0) * g[0] + n(i, 1) * g[1]) + n(i, 2) * g[2];
-    } else {
-      // Columns not orthogonal (a shear): n ∝ A⁻ᵀ·g, solved with the kernel's Xᵀ and refined
-      // against Aᵀ, summed component by component (Eigen's n.hi + n.lo was materialised by an
-      // out-of-line call).
-      const Vector3Pair n = solve_refined(m.world_from_object().transpose(), m.object_from_world().transpose(),
-                                          {g, Eigen::Vector3d::Zero()});
-      w = {n.hi.x() + n.lo.x(), n.hi.y() + n.lo.y(), n.hi.z() + n.lo.z()};
-    }
-    // An overflowed w (a huge g under a huge A⁻ᵀ) falls back to g's product, rescaled.
-    return Hit{t, at(ray, t), detail::unit_world_normal(m, w, g), object_point};
-  };
-  // An unprepared instance forms N here, by the same function: the same answer bit for bit.
-  return prepared_inverse ? affine_hit(*prepared_inverse) : affine_hit(inverse_transpose(m));
+  Eigen::Vector3d w;
+  if (inverse->usable) {
+    const Eigen::Matrix3d& n = inverse->n;
+    for (int i = 0; i < 3; ++i) w[i] = (n(i, 0) * g[0] + n(i, 1) * g[1]) + n(i, 2) * g[2];
+    const double k = reciprocal_length_near(w, rho, rho * rho);
+    if (!std::isnan(k)) return Hit{t, at(ray, t), {w[0] * k, w[1] * k, w[2] * k}, object_point};
+  } else {
+    // Columns not orthogonal (a shear): n ∝ A⁻ᵀ·g, solved with the kernel's Xᵀ and refined
+    // against Aᵀ, summed component by component (Eigen's n.hi + n.lo was materialised by an
+    // out-of-line call).
+    const Vector3Pair n = solve_refined(m.world_from_object().transpose(), m.object_from_world().transpose(),
+                                        {g, Eigen::Vector3d::Zero()});
+    w = {n.hi.x() + n.lo.x(), n.hi.y() + n.lo.y(), n.hi.z() + n.lo.z()};
+  }
+  // An overflowed w (a huge g under a huge A⁻ᵀ) falls back to g's product, rescaled.
+  return Hit{t, at(ray, t), detail::unit_world_normal(m, w, g), object_point};
 }
 
 /// The accurate mode for an object-space origin farther than k_recentring_distance (or NaN):
