@@ -385,8 +385,7 @@ TEST_CASE("Accurate, affine hits' normals normalised by the length at the fast p
         if (!on_side) continue;
         ++curved;
         const Eigen::Vector3d g = gradient(p), g0 = gradient(at(r, fast->t));
-        Eigen::Vector3d w;
-        for (int i = 0; i < 3; ++i) w[i] = (inverse.n(i, 0) * g[0] + inverse.n(i, 1) * g[1]) + inverse.n(i, 2) * g[2];
+        const Eigen::Vector3d w = detail::inverse_transpose_times(inverse.n, g);
         const double rho = detail::affine_normal_rho(inverse.n, g0);
         REQUIRE(Big(rho) * Big(rho) == Big(rho * rho));
         const double k = detail::reciprocal_length_near(w, rho, rho * rho);

@@ -402,6 +402,14 @@ inline InverseTranspose inverse_transpose(const Transform& m) {
   it.usable = it.n.allFinite();
   return it;
 }
+/// N·g for inverse_transpose's N, in one fixed order, (n_i0·g_0 + n_i1·g_1) + n_i2·g_2 (no
+/// fused multiply-add, unlike apply_linear): the affine world normal before normalising, formed
+/// at the fast point for affine_normal_rho and at the refined one for the hit.
+RAYFORM_INLINE Eigen::Vector3d inverse_transpose_times(const Eigen::Matrix3d& n, const Eigen::Vector3d& g) {
+  Eigen::Vector3d w;
+  for (int i = 0; i < 3; ++i) w[i] = (n(i, 0) * g[0] + n(i, 1) * g[1]) + n(i, 2) * g[2];
+  return w;
+}
 
 /// ρ rounded toward zero to 26 significant bits (its low 27 mantissa bits cleared), for a
 /// positive normal ρ: then ρ·ρ has at most 52 significant bits and is computed exactly.
@@ -501,8 +509,7 @@ RAYFORM_INLINE Eigen::Vector3d side_normal(const Transform& m, const Eigen::Vect
 /// the division of ρ run beside the refinement. Where the refined g moved more (|e| > 2^-20:
 /// an ill-conditioned A, a point off the surface), the root and divisions, as before.
 RAYFORM_INLINE double affine_normal_rho(const Eigen::Matrix3d& n, const Eigen::Vector3d& g0) {
-  Eigen::Vector3d w;
-  for (int i = 0; i < 3; ++i) w[i] = (n(i, 0) * g0[0] + n(i, 1) * g0[1]) + n(i, 2) * g0[2];
+  const Eigen::Vector3d w = inverse_transpose_times(n, g0);
   const double rho = 1 / std::sqrt(dot3(w, w));
   return rho >= 0x1p-460 && rho <= 0x1p460 ? short_mantissa(rho) : std::numeric_limits<double>::quiet_NaN();
 }
@@ -636,8 +643,7 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   if (m.kind() != TransformKind::affine) return Hit{t, at(ray, t), normal_to_world_inline(m, g), object_point};
   Eigen::Vector3d w;
   if (inverse->usable) {
-    const Eigen::Matrix3d& n = inverse->n;
-    for (int i = 0; i < 3; ++i) w[i] = (n(i, 0) * g[0] + n(i, 1) * g[1]) + n(i, 2) * g[2];
+    w = inverse_transpose_times(inverse->n, g);
     const double k = reciprocal_length_near(w, rho, rho * rho);
     if (!std::isnan(k)) return Hit{t, at(ray, t), {w[0] * k, w[1] * k, w[2] * k}, object_point};
   } else {
