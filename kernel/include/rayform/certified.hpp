@@ -341,6 +341,30 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
   return true;
 }
 
+/// The plane and the disk under a rigid, similarity or affine transform: the general path's
+/// static filter (planar_crossing_filter, on the prepared bound's radii), its hit's object
+/// point and +z normal formed here rather than carried in a StaticFilter, so the same answer
+/// bit for bit. `rayform bench --primitive P`, alternating with the build without it: plane
+/// rigid 23.5–25.3 → 20.3–22.2 ns, disk rigid 36.4–36.8 → 31.7–32.7 (docs/performance.md).
+/// False: undecided, and then the general static filter would repeat the same computation, so
+/// the caller goes to the balls. Called before the identity and translation block (placed after
+/// it, the plane's identity query was 0.3–0.9 ns slower).
+template <bool Disk>
+RAYFORM_INLINE bool certified_planar_crossing(const Transform& m, const ObjectRayBound& bound, const Ray& ray,
+                                              CertifiedAnswer& answer) {
+  const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
+  const ObjectRayRadii rr = radii(ray, bound);
+  const FilterCrossing crossing = planar_crossing_filter<Disk>(r, rr.origin, rr.direction);
+  if (crossing.outcome == StaticFilter::Outcome::miss) return true;
+  if (crossing.outcome != StaticFilter::Outcome::hit) return false;
+  const Enclosure enclosed = enclosure(crossing.t, crossing.error);
+  answer.t_lo = enclosed.lo;
+  answer.t_hi = enclosed.hi;
+  answer.hit = Hit{crossing.t, at(ray, crossing.t), normal_to_world_inline(m, Eigen::Vector3d::UnitZ()),
+                   point_on_plane(r, crossing.t, 0.0)};
+  return true;
+}
+
 /// The static filter under an identity or translation transform, with radii of its own rather
 /// than the prepared bound's: the exact object ray is (o − c, v), v the world direction and the
 /// kernel's own (r_v = 0), and the kernel's origin õ = fl(o + x), x = −c exactly (Transform's
@@ -397,9 +421,21 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
   // First the static filter: the fast kernel's doubles and a bound; balls only when it
   // cannot decide. Inline, like the fast kernel's query, since most rays end here.
   const Transform& m = prepared.instance.world_from_object;
+  // The plane and the disk under linear transforms: their filter's own path, then the balls.
   // Identity and translation: the plane's and the disk's own path, the box's filter with its
   // own radius (each falls through to the general path when it cannot decide).
   constexpr bool planar = std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>;
+  if constexpr (planar) {
+    if (m.kind() != TransformKind::identity && m.kind() != TransformKind::translation) {
+      if (prepared.bound.valid) {
+        CertifiedAnswer answer;
+        if (detail::certified_planar_crossing<std::is_same_v<Shape, Disk>>(m, prepared.bound, ray, answer)) {
+          return answer;
+        }
+      }
+      return detail::certified_by_balls_cold(prepared, ray);
+    }
+  }
   if constexpr (planar || detail::k_certified_unrotated<Shape>) {
     if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
       CertifiedAnswer answer;

@@ -48,6 +48,14 @@ struct StaticFilter {
   Eigen::Vector3d normal{0.0, 0.0, 0.0};  ///< the fast kernel's object normal (a hit)
 };
 
+/// A static filter's outcome, t̃ and bound without the hit's object point and normal, which
+/// the caller forms from t̃ (planar_crossing_filter).
+struct FilterCrossing {
+  StaticFilter::Outcome outcome = StaticFilter::Outcome::undecided;
+  double t = 0;      ///< the fast kernel's t (a hit)
+  double error = 0;  ///< |t − t_exact| ≤ error (a hit)
+};
+
 /// The static filters' constants: u; the absolute term each bound gets for roundings in the
 /// subnormal range (at most 2^-1075 each); and the factor 1 + 2^-45 ≥ 1 + 256u each bound is
 /// multiplied by, which covers its own evaluation (fewer than 60 roundings of non-negative
@@ -229,11 +237,17 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
 /// within Σ(2|m̃_i| + E_i)·E_i + (2|ṽ_z| + r_v)·r_v + 3u·(m̃_x² + m̃_y² + ṽ_z²): decided inside
 /// when it is below minus that, outside when above. Same safety factor and subnormal term as
 /// the sphere's.
+///
+/// planar_crossing_filter decides and returns the outcome, t̃ and its bound only; the hit's
+/// object point (point_on_plane) and normal (+z) are the caller's. The certified mode's planar
+/// path under linear transforms (certified.hpp) takes it so: through the StaticFilter below,
+/// whose point and normal vectors GCC kept in memory, the plane's rigid query was 1.61–1.63×
+/// fast against 1.51–1.54× (a scratch loop of 1024 rigid planes, two alternating processes).
 template <bool Disk>
-RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double rv) {
+RAYFORM_INLINE FilterCrossing planar_crossing_filter(const Ray& r, double ro, double rv) {
   using Outcome = StaticFilter::Outcome;
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
-  StaticFilter out;
+  FilterCrossing out;
   const double vz = r.direction.z();
   if (vz == 0 && rv == 0) {
     out.outcome = Outcome::miss;  // exactly parallel (or in the plane): the kernel's miss
@@ -268,11 +282,21 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
     return out;
   }
   if (rim_undecided) return out;  // the rim: undecided
-  const Eigen::Vector3d p = point_on_plane(r, t, 0.0);
   out.outcome = Outcome::hit;
   out.t = t;
   out.error = e;
-  out.point = p;
+  return out;
+}
+/// planar_crossing_filter with the hit's object point and normal, for the general path.
+template <bool Disk>
+RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double rv) {
+  const FilterCrossing crossing = planar_crossing_filter<Disk>(r, ro, rv);
+  StaticFilter out;
+  out.outcome = crossing.outcome;
+  if (crossing.outcome != StaticFilter::Outcome::hit) return out;
+  out.t = crossing.t;
+  out.error = crossing.error;
+  out.point = point_on_plane(r, crossing.t, 0.0);
   out.normal = Eigen::Vector3d::UnitZ();
   return out;
 }
