@@ -301,15 +301,39 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
   return out;
 }
 
+/// quotient_error's bound for the two crossings fl(fl(±1 − õ_i)/ṽ_i) of a slab, its terms
+/// shared: a numerator ñ = fl(±1 − õ_i) is within u·|ñ| + r_o of the exact one, so with S =
+/// safety and R = 2·reciprocal_bound(ṽ_i), S·((S·(u·|ñ| + r_o) + |t̃|·r_v)·R + 2u·|t̃| + tiny)
+/// is C + A·|ñ| + B·|t̃| with C = S²·R·r_o + S·tiny, A = S²·R·u, B = S·(R·r_v + 2u): the same
+/// value in exact arithmetic, evaluated from non-negative terms in a dozen roundings, which
+/// the second factor S covers. The numerator needs no subnormal term (a rounded difference is
+/// exact where it underflows), and a product with one takes a microcode assist: with r_o +
+/// tiny in C, the identity box's query took twice as long. B ≥ 2u, so a bound is finite only
+/// where its crossing is (an infinite R makes R·0 NaN), and a sum of bounds only where every
+/// one is. Against two quotient_error calls and four finiteness tests per slab: 495 → 420
+/// instructions per rigid box query (callgrind, a scratch loop), certified/fast 1.81–1.84 →
+/// 1.45–1.47 in `rayform bench --primitive box` (docs/performance.md).
+struct SlabBound {
+  double c, a, b;
+  RAYFORM_INLINE double operator()(double numerator, double t) const {
+    return c + a * std::abs(numerator) + b * std::abs(t);
+  }
+};
+RAYFORM_INLINE SlabBound slab_bound(double v, double ro, double rv) {
+  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  const double r = 2 * reciprocal_bound(v);
+  return {safety * safety * r * ro + safety * tiny, safety * safety * r * u, safety * (r * rv + 2 * u)};
+}
+
 /// The box's static filter, on the fast kernel's own slab arithmetic (unit_cube_slabs, the same
 /// operations in the same order, so the same crossings and axes). Per axis, with |õ_i − o_i| ≤ r_o
 /// and |ṽ_i − v_i| ≤ r_v for the exact object ray (o, v):
 /// - ṽ_i = 0 and r_v = 0: the exact v_i is 0 and the slab holds the whole line iff |o_i| ≤ 1,
 ///   decided when |õ_i| + r_o ≤ 1 or |õ_i| − r_o > 1 (each side rounded outward: down, up);
-/// - |ṽ_i| ≥ 2r_v, ṽ_i ≠ 0: the exact v_i has ṽ_i's sign, so the slab's entering and leaving
+/// - |ṽ_i| > 2r_v: the exact v_i has ṽ_i's sign, so the slab's entering and leaving
 ///   crossings are the same ones; each crossing fl(fl(±1 − õ_i)/ṽ_i) is a quotient whose
 ///   numerator is within u·|fl(±1 − õ_i)| + r_o of ±1 − o_i (a rounded difference is within u
-///   of its result), bounded by quotient_error;
+///   of its result), bounded as quotient_error bounds it, the two crossings sharing its terms;
 /// - otherwise undecided.
 /// The exact entry (exit) is the largest entering (smallest leaving) crossing, within the
 /// largest of their bounds E of the kernel's (|max a_i − max b_i| ≤ max |a_i − b_i|). The line
@@ -322,14 +346,18 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
 /// overflow to +∞, outside (t_min, ∞), though the exact ones are finite).
 RAYFORM_INLINE StaticFilter box_static_filter(const Ray& r, double ro, double rv) {
   using Outcome = StaticFilter::Outcome;
-  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   StaticFilter out;
   SlabInterval<double> s;
   double e_entry = 0, e_exit = 0;
   bool empty = false;  // a zero-direction slab the exact line lies outside of
+  double bounds = 0;  // the sum of every crossing's bound: finite iff every one is
   for (int i = 0; i < 3; ++i) {
     const double o = r.origin[i], v = r.direction[i];
-    if (v == 0 && rv == 0) {
+    // |ṽ_i| > 2r_v (so ṽ_i ≠ 0) in one test, or the rare cases: ṽ_i = r_v = 0, an exact zero
+    // direction; anything else (|ṽ_i| ≤ 2r_v, NaN) is undecided. (|ṽ_i| = 2r_v > 0 would
+    // still fix the sign; it is left to the balls.)
+    if (!(std::abs(v) > 2 * rv)) {
+      if (!(v == 0 && rv == 0)) return out;
       const double magnitude = std::abs(o);
       if (down(magnitude - ro) > 1) {
         empty = true;
@@ -338,16 +366,14 @@ RAYFORM_INLINE StaticFilter box_static_filter(const Ray& r, double ro, double rv
       }
       continue;
     }
-    if (!(std::abs(v) >= 2 * rv) || v == 0) return out;
     const double n_low = -1 - o, n_high = 1 - o;
     const double low = n_low / v, high = n_high / v;
-    const double e_low = quotient_error(low, safety * (u * std::abs(n_low) + ro + tiny), v, rv);
-    const double e_high = quotient_error(high, safety * (u * std::abs(n_high) + ro + tiny), v, rv);
+    const SlabBound bound = slab_bound(v, ro, rv);
+    const double e_low = bound(n_low, low), e_high = bound(n_high, high);
     // An overflowed crossing (a subnormal ṽ_i) is not the exact one's double, and a NaN or
-    // infinite bound would vanish in the max below: neither decides.
-    if (!(std::abs(low) < k_infinity && std::abs(high) < k_infinity && e_low < k_infinity && e_high < k_infinity)) {
-      return out;
-    }
+    // infinite bound would vanish in the max below: neither decides (slab_bound: the sum of
+    // the bounds is finite only where every crossing and bound is).
+    bounds += e_low + e_high;
     const bool forward = v > 0;
     const double enter = forward ? low : high, leave = forward ? high : low;
     e_entry = std::max(e_entry, forward ? e_low : e_high);
@@ -355,6 +381,7 @@ RAYFORM_INLINE StaticFilter box_static_filter(const Ray& r, double ro, double rv
     if (enter > s.entry) s = {enter, s.exit, i, s.exit_axis};
     if (leave < s.exit) s = {s.entry, leave, s.entry_axis, i};
   }
+  if (!(bounds < k_infinity)) return out;
   if (empty) {
     out.outcome = Outcome::miss;
     return out;
@@ -438,7 +465,7 @@ RAYFORM_INLINE bool bounded_roots(double a, double b, double c, double discrimin
 /// The interval on which the exact line lies in the slab −1 ≤ z ≤ 1: `in` and `out` as the
 /// kernel computes the crossings of z = −1 and z = 1 (plane_crossing), with the box's bounds
 /// (box_static_filter): each is fl(fl(±1 − õ_z)/ṽ_z), whose numerator is within
-/// u·|fl(±1 − õ_z)| + r_o of ±1 − o_z, bounded by quotient_error, and |ṽ_z| ≥ 2r_v fixes the
+/// u·|fl(±1 − õ_z)| + r_o of ±1 − o_z, bounded by slab_bound, and |ṽ_z| > 2r_v fixes the
 /// exact v_z's sign, so which one enters. An exactly zero v_z (r_v = 0) makes the slab all of t
 /// when |õ_z| + r_o < 1 and empty when |õ_z| − r_o > 1 (outward-rounded); anything between,
 /// an overflowed crossing or a bound that is not finite is undecided.
@@ -449,11 +476,11 @@ struct SlabSpan {
   double in_height = -1;  ///< the plane `in` crosses (`out` crosses the other)
 };
 RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
-  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   const Eigen::Vector3d& o = r.origin;
   const Eigen::Vector3d& v = r.direction;
   SlabSpan span;
-  if (v.z() == 0 && rv == 0) {
+  if (!(std::abs(v.z()) > 2 * rv)) {  // as the box's: one test, the rare cases inside
+    if (!(v.z() == 0 && rv == 0)) return span;
     const double magnitude = std::abs(o.z());
     if (down(magnitude - ro) > 1) {
       span.outcome = SpanOutcome::empty;  // a line parallel to the planes, outside the slab
@@ -462,13 +489,10 @@ RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
     }
     return span;
   }
-  if (!(std::abs(v.z()) >= 2 * rv) || v.z() == 0) return span;
   const double low = plane_crossing(r, -1.0), high = plane_crossing(r, 1.0);
-  const double e_low = quotient_error(low, safety * (u * std::abs(-1 - o.z()) + ro + tiny), v.z(), rv);
-  const double e_high = quotient_error(high, safety * (u * std::abs(1 - o.z()) + ro + tiny), v.z(), rv);
-  if (!(std::abs(low) < k_infinity && std::abs(high) < k_infinity && e_low < k_infinity && e_high < k_infinity)) {
-    return span;
-  }
+  const SlabBound bound = slab_bound(v.z(), ro, rv);
+  const double e_low = bound(-1 - o.z(), low), e_high = bound(1 - o.z(), high);
+  if (!(e_low + e_high < k_infinity)) return span;  // an overflowed crossing or bound (slab_bound)
   span.outcome = SpanOutcome::found;
   if (v.z() > 0) {
     span.in = {low, e_low};
