@@ -608,12 +608,22 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   const double discriminant = a - cross * cross;
   const double n_o = std::abs(o.x()) + std::abs(o.y()), n_v = std::abs(v.x()) + std::abs(v.y());
   const double d_o = 2 * ro, d_v = 2 * rv, n_ov = n_o * n_v;
-  const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
-  const double input_a = (2 * n_v + d_v) * d_v;
+  // The input parts only where the object ray is not exact (identity: r_o = r_v = 0, and then
+  // they are zero, which the compiler cannot drop from doubles). Computed always, the identity
+  // row was 1.76–1.78× fast against 1.60–1.61× (three alternating `rayform bench --primitive
+  // cylinder` runs; translation 1.80–1.81 → 1.71–1.72, the others within 0.03).
+  double input_a = 0, input_d = 0, input_c = 0, input_b = 0;
+  if (ro != 0 || rv != 0) {
+    const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
+    input_a = (2 * n_v + d_v) * d_v;
+    input_d = input_a + (2 * n_ov + dw) * dw;
+    input_c = (2 * n_o + d_o) * d_o;
+    input_b = d_o * n_v + (n_o + d_o) * d_v;
+  }
   const double e_a = safety * (input_a + 3 * u * a + tiny);
-  const double e_d = safety * (input_a + (2 * n_ov + dw) * dw + 8 * u * (n_v * n_v + n_ov * n_ov) + tiny);
+  const double e_d = safety * (input_d + 8 * u * (n_v * n_v + n_ov * n_ov) + tiny);
   const double c = o.x() * o.x() + o.y() * o.y() - 1;
-  const double e_c = safety * ((2 * n_o + d_o) * d_o + 4 * u * (n_o * n_o + 1) + tiny);
+  const double e_c = safety * (input_c + 4 * u * (n_o * n_o + 1) + tiny);
   if (a == 0) {
     if (!(rv == 0 && v.x() == 0 && v.y() == 0)) return out;  // the exact v_xy may be nonzero
     if (c > e_c) {
@@ -628,7 +638,7 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
     }
     if (!(discriminant > e_d) || !(a >= 2 * e_a)) return out;  // tangency, or a* near 0
     const double b = o.x() * v.x() + o.y() * v.y();
-    const double e_b = safety * (d_o * n_v + (n_o + d_o) * d_v + 3 * u * n_ov + tiny);
+    const double e_b = safety * (input_b + 3 * u * n_ov + tiny);
     if (!bounded_roots(a, b, c, discriminant, e_a, e_b, e_c, e_d, side_in, side_out)) return out;
   }
   const SlabSpan slab = slab_span(r, ro, rv);
