@@ -349,18 +349,19 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
 /// False: undecided, and then the general static filter would repeat the same computation, so
 /// the caller goes to the balls. Called before the identity and translation block (placed after
 /// it, the plane's identity query was 0.3–0.9 ns slower).
-template <bool Disk>
+template <class Shape>
 RAYFORM_INLINE bool certified_planar_crossing(const Transform& m, const ObjectRayBound& bound, const Ray& ray,
                                               CertifiedAnswer& answer) {
+  constexpr bool disk = std::is_same_v<Shape, Disk>;
   const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
   const ObjectRayRadii rr = radii(ray, bound);
-  const FilterCrossing crossing = planar_crossing_filter<Disk>(r, rr.origin, rr.direction);
+  const FilterCrossing crossing = planar_crossing_filter<disk>(r, rr.origin, rr.direction);
   if (crossing.outcome == StaticFilter::Outcome::miss) return true;
   if (crossing.outcome != StaticFilter::Outcome::hit) return false;
   const Enclosure enclosed = enclosure(crossing.t, crossing.error);
   answer.t_lo = enclosed.lo;
   answer.t_hi = enclosed.hi;
-  answer.hit = Hit{crossing.t, at(ray, crossing.t), normal_to_world_inline(m, Eigen::Vector3d::UnitZ()),
+  answer.hit = Hit{crossing.t, at(ray, crossing.t), certified_world_normal<Shape>(m, Eigen::Vector3d::UnitZ()),
                    point_on_plane(r, crossing.t, 0.0)};
   return true;
 }
@@ -429,7 +430,7 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
     if (m.kind() != TransformKind::identity && m.kind() != TransformKind::translation) {
       if (prepared.bound.valid) {
         CertifiedAnswer answer;
-        if (detail::certified_planar_crossing<std::is_same_v<Shape, Disk>>(m, prepared.bound, ray, answer)) {
+        if (detail::certified_planar_crossing<Shape>(m, prepared.bound, ray, answer)) {
           return answer;
         }
       }
