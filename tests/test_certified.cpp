@@ -273,6 +273,59 @@ TEST_CASE("Certified, exceeds decides b* > a* only when b − e_b > a + e_a exac
   CHECK_FALSE(detail::exceeds(std::numeric_limits<double>::quiet_NaN(), 0, 0, 0));
 }
 
+TEST_CASE("Certified, quotient_error and slab_bound hold for every object ray within the radii", "[certified]") {
+  // The two bounds alone, against every exact quotient they stand for. The exact object ray is
+  // any (o, v) with |o − õ| ≤ r_o and |v − ṽ| ≤ r_v, |ṽ| > 2r_v; a crossing (h − o)/v (h = ±1
+  // for a slab, 0 for the plane) is monotone in o and, for each o, in v, so its extremes over
+  // that rectangle are at its four corners, taken here in rationals. The radii are drawn from
+  // 0 (an exact object ray: only the kernel's roundings) to 2^-2 of the values, so that r_o's
+  // or r_v's term is the larger in some draws: a bound that drops either fails (checked, and
+  // quotient_error without e_y). The rounding terms are each covered by the other's slack, so
+  // dropping one alone does not fail here: the bound is then still a bound.
+  std::mt19937_64 random(20261222);
+  std::uniform_int_distribution<int> exponent(-30, 30), relative(2, 60);
+  std::uniform_real_distribution<double> mantissa(1, 2);
+  std::bernoulli_distribution exact_origin(0.2), exact_direction(0.2);
+  const auto extreme = [](double height, double o, double ro, double v, double rv, double t) {
+    exact::Rational worst = 0;
+    for (const double ds : {-1, 1}) {
+      for (const double dv : {-1, 1}) {
+        const exact::Rational numerator = exact::rational(height) - exact::rational(o) - ds * exact::rational(ro);
+        const exact::Rational crossing = numerator / (exact::rational(v) + dv * exact::rational(rv));
+        worst = std::max(worst, exact::Rational(abs(crossing - exact::rational(t))));
+      }
+    }
+    return worst;
+  };
+  long near_the_line = 0;
+  for (int i = 0; i < 50000; ++i) {
+    const double o = std::ldexp(mantissa(random), exponent(random)) * (i % 2 ? -1 : 1);
+    const double v = std::ldexp(mantissa(random), exponent(random)) * (i % 3 ? 1 : -1);
+    const double ro = exact_origin(random) ? 0.0 : std::ldexp(std::max(std::abs(o), 1.0), -relative(random));
+    const double rv = exact_direction(random) ? 0.0 : std::ldexp(std::abs(v), -relative(random));
+    CAPTURE(o, v, ro, rv);
+    // The plane's crossing −õ/ṽ, a quotient of exact doubles off by r_o and r_v.
+    const double plane = -o / v;
+    const double e_plane = detail::quotient_error(plane, ro, v, rv);
+    const exact::Rational plane_worst = extreme(0, o, ro, v, rv, plane);
+    REQUIRE(plane_worst <= exact::rational(e_plane));
+    // The slab's two crossings fl(fl(±1 − õ)/ṽ), their bounds from slab_bound's shared terms.
+    const detail::SlabBound bound = detail::slab_bound(v, ro, rv);
+    for (const double height : {-1.0, 1.0}) {
+      const double numerator = height - o, t = numerator / v;
+      const double e = bound(numerator, t);
+      CAPTURE(height, t, e);
+      const exact::Rational worst = extreme(height, o, ro, v, rv, t);
+      REQUIRE(worst <= exact::rational(e));
+      if (worst * 8 > exact::rational(e)) ++near_the_line;
+    }
+  }
+  // The bounds are within a factor 8 of the worst crossing in most draws (their R = 2·2^⌈·⌉/|ṽ|
+  // is up to 4/|ṽ| where 1/(|ṽ| − r_v) is about 1/|ṽ|), so the test checks them where they are
+  // tight, not only far above the line: 93 993 of the 100 000 slab crossings with this seed.
+  CHECK(near_the_line > 50000);
+}
+
 TEST_CASE("Certified, the plane's and the disk's static filter: right decisions, enclosures that hold",
           "[certified][reference]") {
   for (const FilterCounts& n : {check_static_filter<Plane>(1000, 20261226),
