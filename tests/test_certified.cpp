@@ -368,6 +368,70 @@ TEST_CASE("Certified, the disk's rim test carries the error of the object ray", 
   CHECK(n.misses > 100);
 }
 
+TEST_CASE("Certified, the disk's rim decision holds for every object ray within the radii", "[certified]") {
+  // planar_crossing_filter<Disk> alone, on object rays through points within 2^-4 to 2^-50 of
+  // the rim, with radii r_o, r_v from 0 to 2^-10 of the ray's size, over the whole line (t_min
+  // = −∞, t_max = ∞, so only the rim decides). Every exact ray (o, v) with |o_i − õ_i| ≤ r_o and
+  // |v_i − ṽ_i| ≤ r_v must get the decided answer: m_x² + m_y² ≤ v_z² (m_i = o_i·v_z − o_z·v_i)
+  // for a hit, > for a miss, and a hit's −o_z/v_z inside [t̃ − E, t̃ + E]. Checked in rationals
+  // at the 64 corners of that box and 8 points drawn inside it (the side is a quartic in the
+  // perturbations, so its extremes need not be at corners: the corners are where a dropped
+  // input term shows). Dropping E_i's r_o terms, or its r_v terms, or the bound's
+  // (2|ṽ_z| + r_v)·r_v, or t's radii fails this test (checked); the second-order 2r_o·r_v
+  // alone does not.
+  std::mt19937_64 random(20261223);
+  std::uniform_real_distribution<double> unit(-1, 1), angle(0, 6.283185307179586), along(1, 30);
+  std::uniform_int_distribution<int> rim_exponent(4, 50), relative(10, 55), scale(-20, 20);
+  std::bernoulli_distribution exact_origin(0.2), exact_direction(0.2), outside(0.5);
+  long hits = 0, misses = 0;
+  for (int i = 0; i < 6000; ++i) {
+    const double theta = angle(random);
+    const double radius = 1 + (outside(random) ? 1 : -1) * std::ldexp(1.0, -rim_exponent(random));
+    const Eigen::Vector3d rim(radius * std::cos(theta), radius * std::sin(theta), 0);
+    const double vx = unit(random), vy = unit(random), vz = unit(random);
+    const Eigen::Vector3d v = std::ldexp(1.0, scale(random)) * Eigen::Vector3d(vx, vy, vz);
+    if (!(std::abs(v.z()) > 0.01 * v.norm())) continue;
+    const Eigen::Vector3d o = rim - along(random) * v;
+    const double ro = exact_origin(random) ? 0.0 : std::ldexp(o.cwiseAbs().maxCoeff(), -relative(random));
+    const double rv = exact_direction(random) ? 0.0 : std::ldexp(v.cwiseAbs().maxCoeff(), -relative(random));
+    const Ray ray{o, v, -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    const detail::FilterCrossing f = detail::planar_crossing_filter<true>(ray, ro, rv);
+    if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
+    const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
+    ++(hit ? hits : misses);
+    CAPTURE(i, o.transpose(), v.transpose(), ro, rv, hit, f.t, f.error);
+    const auto check = [&](const exact::Rational (&eo)[3], const exact::Rational (&ev)[3]) {
+      const exact::Rational mx = eo[0] * ev[2] - eo[2] * ev[0], my = eo[1] * ev[2] - eo[2] * ev[1];
+      REQUIRE((mx * mx + my * my <= ev[2] * ev[2]) == hit);
+      if (!hit) return;
+      const exact::Rational t = -eo[2] / ev[2];
+      REQUIRE(exact::rational(f.t) - exact::rational(f.error) <= t);
+      REQUIRE(t <= exact::rational(f.t) + exact::rational(f.error));
+    };
+    exact::Rational eo[3], ev[3];
+    for (int corner = 0; corner < 64; ++corner) {
+      for (int k = 0; k < 3; ++k) {
+        eo[k] = exact::rational(o[k]) + ((corner >> k) & 1 ? 1 : -1) * exact::rational(ro);
+        ev[k] = exact::rational(v[k]) + ((corner >> (k + 3)) & 1 ? 1 : -1) * exact::rational(rv);
+      }
+      check(eo, ev);
+    }
+    for (int inside = 0; inside < 8; ++inside) {
+      for (int k = 0; k < 3; ++k) {  // a double multiple of each radius: exact in rationals
+        const double po = unit(random), pv = unit(random);
+        eo[k] = exact::rational(o[k]) + exact::rational(po) * exact::rational(ro);
+        ev[k] = exact::rational(v[k]) + exact::rational(pv) * exact::rational(rv);
+      }
+      check(eo, ev);
+    }
+  }
+  // 1075 hits and 1067 misses decided with this seed (the rest are within the radii of the
+  // rim, undecided, or have a direction nearly parallel to the disk): fewer than 500 of either
+  // would mean the test checks little.
+  CHECK(hits > 500);
+  CHECK(misses > 500);
+}
+
 TEST_CASE("Certified, the plane's and the disk's identity and translation path: right decisions near t_min, t_max and the rim",
           "[certified][reference]") {
   // detail::certified_axis_crossing alone, on rays built to land within a few ulps of what it
