@@ -368,6 +368,82 @@ TEST_CASE("Certified, the disk's rim test carries the error of the object ray", 
   CHECK(n.misses > 100);
 }
 
+TEST_CASE("Certified, the sphere's filter holds for every object ray within the radii", "[certified]") {
+  // sphere_static_filter alone, on object lines passing 1 ± 2^-1 to 1 ± 2^-50 from the centre
+  // (near tangency) or 0 to 0.9 from it, with origins 0 to 30 along the line from the point
+  // nearest the centre (inside, near the surface, far), with radii r_o,
+  // r_v from 0 to 2^-10 of the ray's size, over the whole line (t_min = −∞, t_max = ∞: the near
+  // root is the smaller one). Every exact ray (o, v) with |o_i − õ_i| ≤ r_o, |v_i − ṽ_i| ≤ r_v
+  // must get the decided answer, in rationals at the 64 corners of that box and 8 points drawn
+  // inside it: a miss needs a − |o × v|² < 0, a hit ≥ 0 and the smaller root of f(t) = a·t² +
+  // 2(o·v)·t + c inside [t̃ − E, t̃ + E] (lo ≤ t₁ iff lo is left of the vertex with f(lo) ≥ 0;
+  // t₁ ≤ hi iff hi is right of it or f(hi) ≤ 0). Dropping any of these fails it (checked):
+  // E_D's input part Δw's term or its (2n_v + d_v)·d_v, E_D's rounding part, the translation
+  // branch's E_D, E_c's input part, E_s's E_D, and E_b or E_s from E_q. Not caught: either
+  // half of E_b's input part alone, E_a's input part, and the rounding parts of E_b and E_c,
+  // each covered here by the slack of the larger terms beside it.
+  std::mt19937_64 random(20261224);
+  std::uniform_real_distribution<double> unit(-1, 1), along(1.5, 30), near(0, 1.5), through(0, 0.9);
+  std::uniform_int_distribution<int> graze_exponent(1, 50), relative(10, 55), scale(-20, 20);
+  std::bernoulli_distribution exact_origin(0.2), exact_direction(0.2), grazing(0.6), above(0.5), far(0.6);
+  long hits = 0, misses = 0;
+  for (int i = 0; i < 6000; ++i) {
+    const double dx = unit(random), dy = unit(random), dz = unit(random);
+    const Eigen::Vector3d d = Eigen::Vector3d(dx, dy, dz).normalized();
+    const double px = unit(random), py = unit(random), pz = unit(random);
+    const Eigen::Vector3d n = (Eigen::Vector3d(px, py, pz) - Eigen::Vector3d(px, py, pz).dot(d) * d).normalized();
+    const double h = grazing(random) ? 1 + (above(random) ? 1 : -1) * std::ldexp(1.0, -graze_exponent(random))
+                                     : through(random);
+    const double s = far(random) ? along(random) : near(random);
+    const Eigen::Vector3d o = h * n - s * d;
+    const Eigen::Vector3d v = std::ldexp(1.0, scale(random)) * d;
+    if (!o.allFinite() || !v.allFinite()) continue;
+    const double ro = exact_origin(random) ? 0.0 : std::ldexp(o.cwiseAbs().maxCoeff(), -relative(random));
+    const double rv = exact_direction(random) ? 0.0 : std::ldexp(v.cwiseAbs().maxCoeff(), -relative(random));
+    const Ray ray{o, v, -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    const detail::StaticFilter f = detail::sphere_static_filter(ray, ro, rv);
+    if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
+    const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
+    ++(hit ? hits : misses);
+    CAPTURE(i, o.transpose(), v.transpose(), ro, rv, hit, f.t, f.error);
+    const exact::Rational lo = exact::rational(f.t) - exact::rational(f.error);
+    const exact::Rational hi = exact::rational(f.t) + exact::rational(f.error);
+    const auto check = [&](const exact::Rational (&eo)[3], const exact::Rational (&ev)[3]) {
+      const exact::Rational a = ev[0] * ev[0] + ev[1] * ev[1] + ev[2] * ev[2];
+      const exact::Rational ov = eo[0] * ev[0] + eo[1] * ev[1] + eo[2] * ev[2];
+      const exact::Rational c = eo[0] * eo[0] + eo[1] * eo[1] + eo[2] * eo[2] - 1;
+      const exact::Rational x = eo[1] * ev[2] - eo[2] * ev[1], y = eo[2] * ev[0] - eo[0] * ev[2],
+                            z = eo[0] * ev[1] - eo[1] * ev[0];
+      REQUIRE((a - (x * x + y * y + z * z) >= 0) == hit);
+      if (!hit) return;
+      const auto value = [&](const exact::Rational& t) { return (a * t + 2 * ov) * t + c; };
+      const exact::Rational vertex = -ov / a;
+      REQUIRE((lo <= vertex && value(lo) >= 0));
+      REQUIRE((hi >= vertex || value(hi) <= 0));
+    };
+    exact::Rational eo[3], ev[3];
+    for (int corner = 0; corner < 64; ++corner) {
+      for (int k = 0; k < 3; ++k) {
+        eo[k] = exact::rational(o[k]) + ((corner >> k) & 1 ? 1 : -1) * exact::rational(ro);
+        ev[k] = exact::rational(v[k]) + ((corner >> (k + 3)) & 1 ? 1 : -1) * exact::rational(rv);
+      }
+      check(eo, ev);
+    }
+    for (int inside = 0; inside < 8; ++inside) {
+      for (int k = 0; k < 3; ++k) {  // a double multiple of each radius: exact in rationals
+        const double po = unit(random), pv = unit(random);
+        eo[k] = exact::rational(o[k]) + exact::rational(po) * exact::rational(ro);
+        ev[k] = exact::rational(v[k]) + exact::rational(pv) * exact::rational(rv);
+      }
+      check(eo, ev);
+    }
+  }
+  // 3043 hits and 687 misses decided with this seed: fewer than 500 of either would mean the
+  // test checks little.
+  CHECK(hits > 500);
+  CHECK(misses > 500);
+}
+
 TEST_CASE("Certified, the disk's rim decision holds for every object ray within the radii", "[certified]") {
   // planar_crossing_filter<Disk> alone, on object rays through points within 2^-4 to 2^-50 of
   // the rim, with radii r_o, r_v from 0 to 2^-10 of the ray's size, over the whole line (t_min
