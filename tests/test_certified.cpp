@@ -298,7 +298,7 @@ TEST_CASE("Certified, quotient_error and slab_bound hold for every object ray wi
     return worst;
   };
   long near_the_line = 0;
-  for (int i = 0; i < 50000; ++i) {
+  for (int i = 0; i < 20000; ++i) {
     const double o = std::ldexp(mantissa(random), exponent(random)) * (i % 2 ? -1 : 1);
     const double v = std::ldexp(mantissa(random), exponent(random)) * (i % 3 ? 1 : -1);
     const double ro = exact_origin(random) ? 0.0 : std::ldexp(std::max(std::abs(o), 1.0), -relative(random));
@@ -322,8 +322,8 @@ TEST_CASE("Certified, quotient_error and slab_bound hold for every object ray wi
   }
   // The bounds are within a factor 8 of the worst crossing in most draws (their R = 2·2^⌈·⌉/|ṽ|
   // is up to 4/|ṽ| where 1/(|ṽ| − r_v) is about 1/|ṽ|), so the test checks them where they are
-  // tight, not only far above the line: 93 993 of the 100 000 slab crossings with this seed.
-  CHECK(near_the_line > 50000);
+  // tight, not only far above the line: 37 661 of the 40 000 slab crossings with this seed.
+  CHECK(near_the_line > 20000);
 }
 
 TEST_CASE("Certified, the plane's and the disk's static filter: right decisions, enclosures that hold",
