@@ -85,6 +85,31 @@ bool check_decided_answer(const cases::Case& c, const CertifiedAnswer& a) {
   return true;
 }
 
+/// Calls check(o, v) with exact object rays (rationals) within r_o of õ and r_v of ṽ in each
+/// component: the 64 corners of that box, then 8 points drawn inside it (each a double
+/// multiple of the radius, exact in rationals). The filters' bounds must hold for all of them.
+template <class Check>
+void for_exact_rays_within(const Eigen::Vector3d& o, const Eigen::Vector3d& v, double ro, double rv,
+                           std::mt19937_64& random, const Check& check) {
+  std::uniform_real_distribution<double> unit(-1, 1);
+  exact::Rational eo[3], ev[3];
+  for (int corner = 0; corner < 64; ++corner) {
+    for (int k = 0; k < 3; ++k) {
+      eo[k] = exact::rational(o[k]) + ((corner >> k) & 1 ? 1 : -1) * exact::rational(ro);
+      ev[k] = exact::rational(v[k]) + ((corner >> (k + 3)) & 1 ? 1 : -1) * exact::rational(rv);
+    }
+    check(eo, ev);
+  }
+  for (int inside = 0; inside < 8; ++inside) {
+    for (int k = 0; k < 3; ++k) {
+      const double po = unit(random), pv = unit(random);
+      eo[k] = exact::rational(o[k]) + exact::rational(po) * exact::rational(ro);
+      ev[k] = exact::rational(v[k]) + exact::rational(pv) * exact::rational(rv);
+    }
+    check(eo, ev);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("Certified, exact decisions and enclosures that hold on every family of every primitive",
@@ -421,22 +446,7 @@ TEST_CASE("Certified, the sphere's filter holds for every object ray within the 
       REQUIRE((lo <= vertex && value(lo) >= 0));
       REQUIRE((hi >= vertex || value(hi) <= 0));
     };
-    exact::Rational eo[3], ev[3];
-    for (int corner = 0; corner < 64; ++corner) {
-      for (int k = 0; k < 3; ++k) {
-        eo[k] = exact::rational(o[k]) + ((corner >> k) & 1 ? 1 : -1) * exact::rational(ro);
-        ev[k] = exact::rational(v[k]) + ((corner >> (k + 3)) & 1 ? 1 : -1) * exact::rational(rv);
-      }
-      check(eo, ev);
-    }
-    for (int inside = 0; inside < 8; ++inside) {
-      for (int k = 0; k < 3; ++k) {  // a double multiple of each radius: exact in rationals
-        const double po = unit(random), pv = unit(random);
-        eo[k] = exact::rational(o[k]) + exact::rational(po) * exact::rational(ro);
-        ev[k] = exact::rational(v[k]) + exact::rational(pv) * exact::rational(rv);
-      }
-      check(eo, ev);
-    }
+    for_exact_rays_within(o, v, ro, rv, random, check);
   }
   // 3043 hits and 687 misses decided with this seed: fewer than 500 of either would mean the
   // test checks little.
@@ -484,22 +494,7 @@ TEST_CASE("Certified, the disk's rim decision holds for every object ray within 
       REQUIRE(exact::rational(f.t) - exact::rational(f.error) <= t);
       REQUIRE(t <= exact::rational(f.t) + exact::rational(f.error));
     };
-    exact::Rational eo[3], ev[3];
-    for (int corner = 0; corner < 64; ++corner) {
-      for (int k = 0; k < 3; ++k) {
-        eo[k] = exact::rational(o[k]) + ((corner >> k) & 1 ? 1 : -1) * exact::rational(ro);
-        ev[k] = exact::rational(v[k]) + ((corner >> (k + 3)) & 1 ? 1 : -1) * exact::rational(rv);
-      }
-      check(eo, ev);
-    }
-    for (int inside = 0; inside < 8; ++inside) {
-      for (int k = 0; k < 3; ++k) {  // a double multiple of each radius: exact in rationals
-        const double po = unit(random), pv = unit(random);
-        eo[k] = exact::rational(o[k]) + exact::rational(po) * exact::rational(ro);
-        ev[k] = exact::rational(v[k]) + exact::rational(pv) * exact::rational(rv);
-      }
-      check(eo, ev);
-    }
+    for_exact_rays_within(o, v, ro, rv, random, check);
   }
   // 1075 hits and 1067 misses decided with this seed (the rest are within the radii of the
   // rim, undecided, or have a direction nearly parallel to the disk): fewer than 500 of either
