@@ -396,9 +396,9 @@ TEST_CASE("Certified, the disk's rim test carries the error of the object ray", 
 TEST_CASE("Certified, the sphere's filter holds for every object ray within the radii", "[certified]") {
   // sphere_static_filter alone, on object lines passing 1 ± 2^-1 to 1 ± 2^-50 from the centre
   // (near tangency) or 0 to 0.9 from it, with origins 0 to 30 along the line from the point
-  // nearest the centre (inside, near the surface, far), with radii r_o,
-  // r_v from 0 to 2^-10 of the ray's size, over the whole line (t_min = −∞, t_max = ∞: the near
-  // root is the smaller one). Every exact ray (o, v) with |o_i − õ_i| ≤ r_o, |v_i − ṽ_i| ≤ r_v
+  // nearest the centre (inside, near the surface, far), with radii r_o, r_v from 0 to 2^-10 of
+  // the ray's size, over the whole line (t_min = −∞, t_max = ∞: the near root is the smaller
+  // one). Every exact ray (o, v) with |o_i − õ_i| ≤ r_o, |v_i − ṽ_i| ≤ r_v
   // must get the decided answer, in rationals at the 64 corners of that box and 8 points drawn
   // inside it: a miss needs a − |o × v|² < 0, a hit ≥ 0 and the smaller root of f(t) = a·t² +
   // 2(o·v)·t + c inside [t̃ − E, t̃ + E] (lo ≤ t₁ iff lo is left of the vertex with f(lo) ≥ 0;
@@ -422,7 +422,6 @@ TEST_CASE("Certified, the sphere's filter holds for every object ray within the 
     const double s = far(random) ? along(random) : near(random);
     const Eigen::Vector3d o = h * n - s * d;
     const Eigen::Vector3d v = std::ldexp(1.0, scale(random)) * d;
-    if (!o.allFinite() || !v.allFinite()) continue;
     const double ro = exact_origin(random) ? 0.0 : std::ldexp(o.cwiseAbs().maxCoeff(), -relative(random));
     const double rv = exact_direction(random) ? 0.0 : std::ldexp(v.cwiseAbs().maxCoeff(), -relative(random));
     const Ray ray{o, v, -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
@@ -486,13 +485,15 @@ TEST_CASE("Certified, the disk's rim decision holds for every object ray within 
     const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
     ++(hit ? hits : misses);
     CAPTURE(i, o.transpose(), v.transpose(), ro, rv, hit, f.t, f.error);
+    const exact::Rational lo = exact::rational(f.t) - exact::rational(f.error);
+    const exact::Rational hi = exact::rational(f.t) + exact::rational(f.error);
     const auto check = [&](const exact::Rational (&eo)[3], const exact::Rational (&ev)[3]) {
       const exact::Rational mx = eo[0] * ev[2] - eo[2] * ev[0], my = eo[1] * ev[2] - eo[2] * ev[1];
       REQUIRE((mx * mx + my * my <= ev[2] * ev[2]) == hit);
       if (!hit) return;
       const exact::Rational t = -eo[2] / ev[2];
-      REQUIRE(exact::rational(f.t) - exact::rational(f.error) <= t);
-      REQUIRE(t <= exact::rational(f.t) + exact::rational(f.error));
+      REQUIRE(lo <= t);
+      REQUIRE(t <= hi);
     };
     for_exact_rays_within(o, v, ro, rv, random, check);
   }
