@@ -138,20 +138,40 @@ inline PartHit face_hit(const ObjectHit<double>& h, int axis, double side, doubl
 }
 
 /// Σ_{i<N} p_i² − 1 for p = p.hi + p.lo, by Dot2: the operations of `evaluate` on q = 1,
-/// b = 0, c = −1, in the same order; SecondOrder adds the terms p_lo², for a p that is not
+/// b = 0, c = −1, in the same order, but for the last sum of hi parts, which is rounded
+/// rather than split by TwoSum; SecondOrder adds the terms p_lo², for a p that is not
 /// renormalised (object_point_pair's lo may be 10⁻⁷ of hi). The sphere (N = 3) and the
 /// cylinder's side (N = 2).
+///
+/// The last sum of a residual, rounded: a residual is a sum whose value f is small against its
+/// terms (here f ≈ 0 near the surface), and a sum's rounding is relative to its result, not to
+/// its operands: fl(a + b) is within u·|a + b| of a + b, and a + b = f − (the gathered errors),
+/// within u·|f| + about u²·Σ|terms| of f's size. So dropping the last TwoSum's error part adds
+/// at most that to Dot2's u·|f| + 2u²·Σ|terms| (`evaluate`): about 2u·|f| + 3u²·Σ|terms|, a
+/// relative error of 2u in the Newton step δ = f/slope (itself below 2^-10 of s, refined_hit),
+/// against the 5 operations of a TwoSum on every hit. The same holds for the other residuals
+/// summed so: cone_side_residual, world_sphere_hit's F(w) and object_point_pair's
+/// (o − c) + t·d − A·y₀.
 template <int N, bool SecondOrder>
 RAYFORM_INLINE double sum_of_squares_minus_one(const Vector3Pair& p) {
-  double sum = -1, error = 0;
+  // The terms in p_lo gathered apart and last, a tree rather than a chain: p_lo (X·r) is the
+  // last input to arrive, so the sum of hi parts and its errors are formed while it is awaited.
+  double sum = -1, error = 0, lower[N];
   for (int i = 0; i < N; ++i) {
     const double ph = p.hi[i], pl = p.lo[i];
     const DoubleDouble square = two_product(ph, ph);
-    const DoubleDouble partial = two_sum(sum, square.hi);
-    sum = partial.hi;
-    error += partial.lo + (square.lo + (SecondOrder ? (2 * ph + pl) * pl : 2 * ph * pl));
+    lower[i] = SecondOrder ? (2 * ph + pl) * pl : 2 * ph * pl;
+    if (i + 1 < N) {
+      const DoubleDouble partial = two_sum(sum, square.hi);
+      sum = partial.hi;
+      error += partial.lo + square.lo;
+    } else {
+      sum += square.hi;  // the last sum rounded, not split: see above
+      error += square.lo;
+    }
   }
-  return sum + error;
+  const double lower_sum = N == 3 ? (lower[0] + lower[1]) + lower[N - 1] : lower[0] + lower[N - 1];
+  return sum + (error + lower_sum);
 }
 
 /// The cone's side x² + y² − w² with w = (1 − z)/2 for p = p.hi + p.lo, by Dot2: 1 − z_hi
@@ -167,12 +187,13 @@ RAYFORM_INLINE double cone_side_residual(const Vector3Pair& p) {
   const double w = rest.hi / 2, w_lo = (rest.lo - p.lo.z()) / 2;
   const DoubleDouble xx = two_product(p.hi.x(), p.hi.x()), yy = two_product(p.hi.y(), p.hi.y()),
                      ww = two_product(w, w);
-  const DoubleDouble first = two_sum(xx.hi, yy.hi), sum = two_sum(first.hi, -ww.hi);
+  const DoubleDouble first = two_sum(xx.hi, yy.hi);
+  const double sum = first.hi - ww.hi;  // the last sum rounded, not split (sum_of_squares_minus_one)
   const double lower =
       SecondOrder ? ((2 * p.hi.x() + p.lo.x()) * p.lo.x() + (2 * p.hi.y() + p.lo.y()) * p.lo.y()) - (2 * w + w_lo) * w_lo
                   : 2 * ((p.hi.x() * p.lo.x() + p.hi.y() * p.lo.y()) - w * w_lo);
-  const double error = (first.lo + sum.lo) + ((xx.lo + yy.lo) - ww.lo) + lower;
-  return sum.hi + error;
+  const double error = first.lo + ((xx.lo + yy.lo) - ww.lo) + lower;
+  return sum + error;
 }
 
 /// The plane of a mesh's face through its three vertices: the edges as exact pairs, then
@@ -249,6 +270,23 @@ RAYFORM_INLINE Eigen::Vector3d part_gradient(const General& general, const PartH
     case PartKind::triangle: break;
   }
   if constexpr (std::is_same_v<General, QuadricPart>) return gradient(general, p);
+  return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // unreachable
+}
+
+/// The linear part J·x of the hit part's gradient: part_gradient(p + x) = part_gradient(p) +
+/// J·x, every part's gradient being affine in p.
+template <class General>
+RAYFORM_INLINE Eigen::Vector3d part_gradient_linear(const General& general, const PartHit& h, const Eigen::Vector3d& x) {
+  switch (h.kind) {
+    case PartKind::sphere: return {2 * x.x(), 2 * x.y(), 2 * x.z()};
+    case PartKind::cylinder_side: return {2 * x.x(), 2 * x.y(), 0};
+    case PartKind::cone_side: return {2 * x.x(), 2 * x.y(), -x.z() / 2};
+    case PartKind::face: return Eigen::Vector3d::Zero();
+    case PartKind::triangle: break;
+  }
+  if constexpr (std::is_same_v<General, QuadricPart>) {
+    return {2 * general.q.x() * x.x(), 2 * general.q.y() * x.y(), 2 * general.q.z() * x.z()};
+  }
   return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // unreachable
 }
 
@@ -569,10 +607,11 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   // p_hi, which may be off by p_lo (10⁻⁷ of the object's size when the fast object ray
   // cancelled): when that moves the slope by more than 2^-26 of it, a second step from the
   // renormalised point, as for a large step. Otherwise δ's relative error from it is below
-  // 2^-26, so the error left by a step below 2^-32·|s0| is below 2^-58·|s0|.
-  const bool slope_off =
-      Unnormalised && !(std::abs(dot3(part_gradient(general, found, Eigen::Vector3d(p.hi + p.lo)), v) - slope) <=
-                        0x1p-26 * std::abs(slope));
+  // 2^-26, so the error left by a step below 2^-32·|s0| is below 2^-58·|s0|. The slope moves
+  // by (J·p_lo)·v, J the gradient's linear part (part_gradient_linear): taken so, not as the
+  // slope at p_hi + p_lo less the slope at p_hi (three additions and a subtraction fewer).
+  const bool slope_off = Unnormalised && !(std::abs(dot3(part_gradient_linear(general, found, p.lo), v)) <=
+                                           0x1p-26 * std::abs(slope));
   double correction = delta;  // s = s0 − correction, kept unevaluated
   // Along the line the part's function is a quadratic F(s), so after a step δ the error left
   // is about C·(δ/s0)²·|s0| with C = |s0·F''/(2F')| (for the sphere, the object-space distance
@@ -693,19 +732,29 @@ template <class Shape>
 
 /// The object point A⁻¹·((o − c) + t·d) of the world ray's point at t, as pairs. Identity and
 /// translation: o − c exactly (TwoSum), then t·d added by add_scaled (about u² of the terms'
-/// size). Otherwise one step of residual refinement from the fast kernel's object point
-/// y₀ = õ + t·ṽ on `object_ray`:
-/// r = (o − c) + t·d − A·y₀ by Dot2 over its six terms per row (o_i − c_i first, an exact
-/// TwoSum, so a far translation costs nothing; t·d_i and each A_ij·y₀_j by TwoProd; the hi
-/// parts summed pairwise by TwoSum, three deep rather than five, every error gathered), then
-/// y = y₀ + X·r, renormalised. As in solve_refined, y − A⁻¹w = (I − X·A)(A⁻¹w − y₀): y is
-/// off by about κ·u times y₀'s error, which is the fast object ray's, about
-/// u·(‖X‖·‖o‖ + ‖x_c‖) + κ·u·|t·ṽ| (large against the object when both the origin and the
-/// object are far from the world's origin: 10⁻⁷ of a 10⁻³ object 10⁶ away), so y is within
-/// about u² of that scale. One sum instead of forming the world point as a pair and then
-/// solving (measured in `rayform bench`, see docs/performance.md). Under linear transforms the
-/// pair is (y₀, X·r), not renormalised: the part's residual takes lo² into account
-/// (sum_of_squares_minus_one) and the first slope is taken at y₀, within |X·r| of y, so the
+/// size). Otherwise one step of residual refinement from the exact point y₀ = õ + t·ṽ of the
+/// fast kernel's `object_ray` (õ, ṽ), taken as the pair fl(õ + fl(t·ṽ)) + (its two rounding
+/// errors, by TwoProd and TwoSum):
+/// r = (o − c) + t·d − A·y₀ = r_o + t·r_d with r_o = (o − c) − A·õ and r_d = d − A·ṽ, each
+/// by Dot2 (o_i − c_i first, an exact TwoSum, so a far translation costs nothing; each A_ij·õ_j
+/// and A_ij·ṽ_j by TwoProd; the hi parts summed pairwise by TwoSum, every error gathered; the
+/// last sum, where the terms cancel, rounded: sum_of_squares_minus_one), then r_i by one FMA
+/// and y = y₀ + X·r. r_o and r_d do not wait for t, so after the fast root only that FMA and
+/// X·r stand on the hit's chain, where the sum over t·d_i and A·y₀ stood before 2026-12-23
+/// (measured in docs/performance.md). r is within about 2u·(|r_o| + t·|r_d|) +
+/// 3u²·(|o − c| + t·|d| + |A|·(|õ| + t·|ṽ|)) of the exact residual: the single sum's form,
+/// but for |A|·(|õ| + t·|ṽ|) in place of |A|·|y₀|. That term is at most κ·(|o − c| + t·|d|),
+/// so after X it leaves about κ²·u²·(|õ| + t·|ṽ|): below 2^-55 object units on this path
+/// (κ ≤ k_refined_ray_condition, |õ| ≤ k_recentring_distance), 2^-82 on the benign rays
+/// (κ ≤ 100). As in
+/// solve_refined, y − A⁻¹w = (I − X·A)(A⁻¹w − y₀): y is off by about κ·u times y₀'s error,
+/// which is the fast object ray's, about u·(‖X‖·‖o‖ + ‖x_c‖) + κ·u·|t·ṽ| (large against the
+/// object when both the origin and the object are far from the world's origin: 10⁻⁷ of a 10⁻³
+/// object 10⁶ away), so y is within about u² of that scale. One sum instead of forming the
+/// world point as a pair and then solving (measured in `rayform bench`, see
+/// docs/performance.md). Under linear transforms the pair is (y₀, X·r plus y₀'s rounding
+/// errors), not renormalised: the part's residual takes lo² into account
+/// (sum_of_squares_minus_one) and the first slope is taken at y₀, within |lo| of y, so the
 /// Newton step does not wait for a TwoSum (rayform bench: see the CHANGELOG).
 RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray, double t, const Ray& object_ray) {
   if (m.kind() == TransformKind::identity) return add_scaled(ray.origin, t, ray.direction);
@@ -714,23 +763,36 @@ RAYFORM_INLINE Vector3Pair object_point_pair(const Transform& m, const Ray& ray,
     const Vector3Pair offset = two_sum(ray.origin, Eigen::Vector3d(-f(0, 3), -f(1, 3), -f(2, 3)));
     return add_scaled(offset, t, ray.direction);
   }
-  // y₀ from the object ray itself, not the fast hit's point: the box writes that point with a
-  // variable index, and reading it back cost its rigid row 3 ns (rayform bench).
-  const Eigen::Vector3d y0 = at(object_ray, t);
+  // r = r_o + t·r_d: neither part waits for t.
+  const Eigen::Vector3d& o = object_ray.origin;
+  const Eigen::Vector3d& v = object_ray.direction;
   Eigen::Vector3d residual;
   for (int i = 0; i < 3; ++i) {
     const DoubleDouble offset = two_sum(ray.origin[i], -f(i, 3));
-    const DoubleDouble step = two_product(t, ray.direction[i]);
-    const DoubleDouble p0 = two_product(-f(i, 0), y0[0]), p1 = two_product(-f(i, 1), y0[1]),
-                       p2 = two_product(-f(i, 2), y0[2]);
-    const DoubleDouble world = two_sum(offset.hi, step.hi), near = two_sum(p0.hi, p1.hi);
-    const DoubleDouble image = two_sum(near.hi, p2.hi), sum = two_sum(world.hi, image.hi);
-    const double error = ((offset.lo + step.lo) + (world.lo + near.lo)) + ((p0.lo + p1.lo) + (p2.lo + image.lo));
-    residual[i] = sum.hi + (sum.lo + error);
+    const DoubleDouble p0 = two_product(-f(i, 0), o[0]), p1 = two_product(-f(i, 1), o[1]),
+                       p2 = two_product(-f(i, 2), o[2]);
+    const DoubleDouble near = two_sum(p0.hi, p1.hi), image = two_sum(near.hi, p2.hi);
+    const double at_origin =
+        (offset.hi + image.hi) + ((offset.lo + near.lo) + ((p0.lo + p1.lo) + (p2.lo + image.lo)));
+    const DoubleDouble q0 = two_product(-f(i, 0), v[0]), q1 = two_product(-f(i, 1), v[1]),
+                       q2 = two_product(-f(i, 2), v[2]);
+    const DoubleDouble turn = two_sum(q0.hi, q1.hi), along = two_sum(turn.hi, q2.hi);
+    const double per_t = (ray.direction[i] + along.hi) + ((turn.lo + along.lo) + ((q0.lo + q1.lo) + q2.lo));
+    residual[i] = std::fma(t, per_t, at_origin);
+  }
+  // y₀ = õ + t·ṽ as a pair (TwoProd, TwoSum): r is against the exact point, not its rounding.
+  Eigen::Vector3d y0, y0_lo;
+  for (int i = 0; i < 3; ++i) {
+    const DoubleDouble step = two_product(t, v[i]);
+    const DoubleDouble sum = two_sum(o[i], step.hi);
+    y0[i] = sum.hi;
+    y0_lo[i] = sum.lo + step.lo;
   }
   const Eigen::Matrix4d& x = m.object_from_world();
   Eigen::Vector3d correction;
-  for (int i = 0; i < 3; ++i) correction[i] = (x(i, 0) * residual[0] + x(i, 1) * residual[1]) + x(i, 2) * residual[2];
+  for (int i = 0; i < 3; ++i) {
+    correction[i] = ((x(i, 0) * residual[0] + x(i, 1) * residual[1]) + x(i, 2) * residual[2]) + y0_lo[i];
+  }
   // Not renormalised, though the correction, y₀'s error, is not small when the fast object ray
   // cancelled (a world origin 10⁶ from a 10⁻³ object: 10⁻⁷ of the object's size): refined_hit's
   // residual keeps the lo² terms, and where lo moves the slope taken at y₀ by more than 2^-26
@@ -1031,11 +1093,12 @@ RAYFORM_INLINE std::optional<Hit> world_sphere_hit(const Instance<Shape>& instan
     // error and the first-order terms in w.lo gathered.
     const DoubleDouble xx = two_product(w.hi[0], w.hi[0]), yy = two_product(w.hi[1], w.hi[1]),
                        zz = two_product(w.hi[2], w.hi[2]);
+    // The last sum rounded, not split (sum_of_squares_minus_one).
     const DoubleDouble first = two_sum(xx.hi, yy.hi), rest = two_sum(zz.hi, -sphere.r.hi);
-    const DoubleDouble sum = two_sum(first.hi, rest.hi);
+    const double sum = first.hi + rest.hi;
     const double error = ((first.lo + rest.lo) + ((xx.lo + yy.lo) + (zz.lo - sphere.r.lo))) +
                          (2 * ((w.hi[0] * w.lo[0] + w.hi[1] * w.lo[1]) + w.hi[2] * w.lo[2]) + dot3(w.hi, hw));
-    const double delta = (sum.hi + (sum.lo + error)) * reciprocal;
+    const double delta = (sum + error) * reciprocal;
     return std::isfinite(delta) ? delta : 0.0;  // a tangent line: keep s
   };
   double delta = newton_step();
@@ -1054,12 +1117,12 @@ RAYFORM_INLINE std::optional<Hit> world_sphere_hit(const Instance<Shape>& instan
   if (!in_interval(ray, t)) return fast_answer(instance, ray);
   Eigen::Vector3d offset;
   for (int i = 0; i < 3; ++i) offset[i] = (w.hi[i] - delta * d[i]) + w.lo[i];
-  const Eigen::Vector3d hw = h_times(offset);
   const Eigen::Matrix4d& x = m.object_from_world();
   Eigen::Vector3d object_point;
   for (int i = 0; i < 3; ++i) object_point[i] = (x(i, 0) * offset[0] + x(i, 1) * offset[1]) + x(i, 2) * offset[2];
   // ∇F/2 at the refined point: |·|² = r + wᵀHw to first order there (F = 0 up to its
   // roundings, and |H_ij| ≤ 2^-40), so unit_normal_near's |e| is about 2^-26 (ρ's) or less.
+  const Eigen::Vector3d hw = h_times(offset);
   const Eigen::Vector3d normal = unit_normal_near({offset[0] + hw[0], offset[1] + hw[1], offset[2] + hw[2]},
                                                   sphere.rho, sphere.rho_squared);
   return Hit{t, at(ray, t), normal, object_point};
