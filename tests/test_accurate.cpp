@@ -336,7 +336,8 @@ TEST_CASE("Accurate, affine hits' normals normalised by the length at the fast p
   // detail::affine_normal_rho: under an affine A with orthogonal columns the world normal
   // w = N·g (N = inverse_transpose's A⁻ᵀ, g the part's gradient at the refined point) is
   // normalised by unit_normal_near's series with ρ = 1/|N·g₀| from the fast point y₀ (26
-  // bits), formed before the Newton steps. Benign rays of the sphere, the cylinder and the
+  // bits), formed before the Newton steps (the sphere's w as N·2y − δ·N·2ṽ, formed again
+  // below). Benign rays of the sphere, the cylinder and the
   // cone under two such transforms; on every curved hit: ρ formed again from y₀ (the fast
   // kernel's root on the kernel's object ray), the near path taken (|e| ≤ 2^-20), the hit's
   // normal that path's answer bit for bit, each component within (3.5u + 2^-61)·|ŵ_i| of
@@ -359,7 +360,7 @@ TEST_CASE("Accurate, affine hits' normals normalised by the length at the fast p
       REQUIRE(m.kind() == TransformKind::affine);
       const detail::InverseTranspose inverse = detail::inverse_transpose(m);
       CAPTURE(shape, m.world_from_object(), inverse.usable);
-      long curved = 0, differs = 0;
+      long curved = 0, differs = 0, one_step = 0;
       for (const cases::Case& benign : cases::suite_cases("benign", shape, 200, 20261223)) {
         const cases::Case c = placed(benign, m);
         CAPTURE(c.id.dump(), c.ray.origin.transpose(), c.ray.direction.transpose());
@@ -385,7 +386,22 @@ TEST_CASE("Accurate, affine hits' normals normalised by the length at the fast p
         if (!on_side) continue;
         ++curved;
         const Eigen::Vector3d g = gradient(p), g0 = gradient(at(r, fast->t));
-        const Eigen::Vector3d w = detail::inverse_transpose_times(inverse.n, g);
+        Eigen::Vector3d w = detail::inverse_transpose_times(inverse.n, g);
+        if (shape == "sphere") {
+          // The sphere's w is N·2y − δ·N·2ṽ, y the refined object point before the step δ
+          // (refined_hit), formed again here: y by object_point_pair, δ by its first Newton
+          // step. Rays whose hits took more steps are skipped (counted in one_step).
+          const Vector3Pair y = detail::object_point_pair(m, c.ray, fast->t, r);
+          const Eigen::Vector3d& v = r.direction;
+          const double slope = dot3(Eigen::Vector3d(2 * y.hi), v);
+          const double delta = detail::sum_of_squares_minus_one<3, true>(y) * (1 / slope);
+          const bool slope_off = !(std::abs(dot3(Eigen::Vector3d(2 * y.lo), v)) <= 0x1p-26 * std::abs(slope));
+          if (std::abs(delta) > 0x1p-32 * std::abs(fast->t) || slope_off) continue;
+          ++one_step;
+          const Eigen::Vector3d at_point = detail::inverse_transpose_times(inverse.n, 2 * (y.hi + y.lo));
+          const Eigen::Vector3d along = detail::inverse_transpose_times(inverse.n, 2 * v);
+          for (int i = 0; i < 3; ++i) w[i] = std::fma(-delta, along[i], at_point[i]);
+        }
         const double rho = detail::affine_normal_rho(inverse.n, g0);
         REQUIRE(Big(rho) * Big(rho) == Big(rho * rho));
         const double k = detail::reciprocal_length_near(w, rho, rho * rho);
@@ -405,6 +421,7 @@ TEST_CASE("Accurate, affine hits' normals normalised by the length at the fast p
       if (inverse.usable) {
         CHECK(curved >= 40);  // coverage only: about half the rays hit, most on the curved part
         CHECK(differs >= 1);  // the series' roundings are not the root's on every hit
+        if (shape == "sphere") CHECK(one_step >= curved / 2);  // coverage only: the sphere's w formed again
       }
     }
   }

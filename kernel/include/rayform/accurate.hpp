@@ -660,7 +660,8 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   Eigen::Vector3d g = part_gradient(general, found, object_point);
   // The cone's apex, or a sphere or cylinder point that cancelled onto the centre or the axis
   // (an origin beyond about 2^53 object units, nonzero_normal): the kernel's normal.
-  if (g.isZero(0.0)) g = found.hit.normal;
+  const bool zero = g.isZero(0.0);
+  if (zero) g = found.hit.normal;
   if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
     if (found.kind == PartKind::face) return Hit{t, at(ray, t), g, object_point};  // ±e_axis: unit
     if (found.kind == PartKind::sphere) {
@@ -682,7 +683,18 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   if (m.kind() != TransformKind::affine) return Hit{t, at(ray, t), normal_to_world_inline(m, g), object_point};
   Eigen::Vector3d w;
   if (inverse->usable) {
-    w = inverse_transpose_times(inverse->n, g);
+    if (std::is_same_v<Shape, Sphere> && !zero) {
+      // The sphere's w = N·2(p − δ·v) as N·2p − δ·N·2v: neither product waits for the step δ,
+      // so one FMA rather than the point, the gradient and N·g follows it on the hit's chain
+      // (the normal's, the longest). Taken so for the sphere alone: the cylinder's and the
+      // cone's affine rows were slower with it (rayform bench).
+      const Eigen::Vector3d at_point = inverse_transpose_times(
+          inverse->n, {2 * (p.hi[0] + p.lo[0]), 2 * (p.hi[1] + p.lo[1]), 2 * (p.hi[2] + p.lo[2])});
+      const Eigen::Vector3d along = inverse_transpose_times(inverse->n, {2 * v[0], 2 * v[1], 2 * v[2]});
+      for (int i = 0; i < 3; ++i) w[i] = std::fma(-delta, along[i], at_point[i]);
+    } else {
+      w = inverse_transpose_times(inverse->n, g);
+    }
     const double k = reciprocal_length_near(w, rho, rho * rho);
     if (!std::isnan(k)) return Hit{t, at(ray, t), {w[0] * k, w[1] * k, w[2] * k}, object_point};
   } else {
@@ -1122,9 +1134,14 @@ RAYFORM_INLINE std::optional<Hit> world_sphere_hit(const Instance<Shape>& instan
   for (int i = 0; i < 3; ++i) object_point[i] = (x(i, 0) * offset[0] + x(i, 1) * offset[1]) + x(i, 2) * offset[2];
   // ∇F/2 at the refined point: |·|² = r + wᵀHw to first order there (F = 0 up to its
   // roundings, and |H_ij| ≤ 2^-40), so unit_normal_near's |e| is about 2^-26 (ρ's) or less.
-  const Eigen::Vector3d hw = h_times(offset);
-  const Eigen::Vector3d normal = unit_normal_near({offset[0] + hw[0], offset[1] + hw[1], offset[2] + hw[2]},
-                                                  sphere.rho, sphere.rho_squared);
+  // Formed as (I + H)·(w_hi + w_lo) − δ·(I + H)·d, whose products do not wait for δ: one FMA
+  // after the step, rather than the point and H's product (the normal's chain is the hit's
+  // longest).
+  const Eigen::Vector3d at_w(w.hi[0] + w.lo[0], w.hi[1] + w.lo[1], w.hi[2] + w.lo[2]);
+  const Eigen::Vector3d h_at_w = h_times(at_w), h_d = h_times(d);
+  Eigen::Vector3d gradient;
+  for (int i = 0; i < 3; ++i) gradient[i] = std::fma(-delta, d[i] + h_d[i], at_w[i] + h_at_w[i]);
+  const Eigen::Vector3d normal = unit_normal_near(gradient, sphere.rho, sphere.rho_squared);
   return Hit{t, at(ray, t), normal, object_point};
 }
 
