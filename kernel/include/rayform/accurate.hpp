@@ -138,8 +138,8 @@ inline PartHit face_hit(const ObjectHit<double>& h, int axis, double side, doubl
 }
 
 /// Σ_{i<N} p_i² − 1 for p = p.hi + p.lo, by Dot2: the operations of `evaluate` on q = 1,
-/// b = 0, c = −1, in the same order, but for the last sum of hi parts, which is rounded
-/// rather than split by TwoSum; SecondOrder adds the terms p_lo², for a p that is not
+/// b = 0, c = −1, but for the last sum of hi parts, which is rounded rather than split by
+/// TwoSum, and the terms in p_lo, summed apart and last; SecondOrder adds the terms p_lo², for a p that is not
 /// renormalised (object_point_pair's lo may be 10⁻⁷ of hi). The sphere (N = 3) and the
 /// cylinder's side (N = 2).
 ///
