@@ -1297,9 +1297,12 @@ RAYFORM_INLINE std::optional<Hit> accurate_query(const Instance<Shape>& instance
 /// bench --primitive P` on one vCPU, accurate/fast: plane translation 1.89–1.94 → 1.58–1.59,
 /// rigid 1.98–2.01 → 1.81–1.86, similarity 1.98–2.02 → 1.84–1.88, identity and affine within
 /// noise; disk identity 1.61–1.62 → 1.43–1.45, translation 1.60–1.62 → 1.35–1.37, rigid
-/// 1.93–1.95 → 1.79–1.80, affine 1.86–1.93 → 1.79–1.80 (docs/performance.md).
+/// 1.93–1.95 → 1.79–1.80, affine 1.86–1.93 → 1.79–1.80 (docs/performance.md). Each starts on
+/// a 64-byte boundary, so that its loops' placement does not move with unrelated code: a
+/// change to certified.hpp alone once moved the sphere's rigid query 16 bytes off one and its
+/// row from 1.95 to 2.03× fast (docs/performance.md).
 template <class Shape, TransformKind Kind>
-[[gnu::noinline]] std::optional<Hit> accurate_query_of_kind(const Instance<Shape>& instance,
+[[gnu::noinline, gnu::aligned(64)]] std::optional<Hit> accurate_query_of_kind(const Instance<Shape>& instance,
                                                             const PreparedParts<Shape>* prepared, const Ray& ray) {
   RAYFORM_ASSUME(instance.world_from_object.kind() == Kind);  // accurate_query_call's switch
   return accurate_query(instance, prepared, ray);
