@@ -190,15 +190,25 @@ Eigen::Vector3d part_normal(const Shape& shape, int part, const Eigen::Vector3d&
 }  // namespace detail
 
 /// An instance prepared for certified queries: the object-ray bound of its transform is
-/// computed once, here, rather than per ray.
+/// computed once, here, rather than per ray, and so is the plane's and the disk's world normal
+/// (`face_normal`, detail::normal_to_world_inline(M, e_z): the normal of every hit a static
+/// filter decides, the same bits as forming it on each hit; an empty struct for other shapes).
+struct NoFaceNormal {};
+template <class Shape>
+inline constexpr bool k_planar = std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>;
 template <class Shape>
 struct CertifiedInstance {
   Instance<Shape> instance;
   ObjectRayBound bound;
+  std::conditional_t<k_planar<Shape>, Eigen::Vector3d, NoFaceNormal> face_normal{};
 };
 template <class Shape>
 CertifiedInstance<Shape> certify(const Instance<Shape>& instance) {
-  return {instance, object_ray_bound(instance.world_from_object)};
+  CertifiedInstance<Shape> prepared{instance, object_ray_bound(instance.world_from_object)};
+  if constexpr (k_planar<Shape>) {
+    prepared.face_normal = detail::normal_to_world_inline(instance.world_from_object, Eigen::Vector3d::UnitZ());
+  }
+  return prepared;
 }
 
 namespace detail {
@@ -343,14 +353,16 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
 
 /// The plane and the disk under a rigid, similarity or affine transform: the general path's
 /// static filter (planar_crossing_filter, on the prepared bound's radii), its hit's object
-/// point and +z normal formed here rather than carried in a StaticFilter, so the same answer
-/// bit for bit. `rayform bench --primitive P`, alternating with the build without it: plane
+/// point formed here rather than carried in a StaticFilter, so the same answer bit for bit,
+/// and its normal the prepared world normal of +z (`face_normal`, formed by certify: until
+/// 2026-12-23 on each hit, by the same function). `rayform bench --primitive P`, alternating with the build without it: plane
 /// rigid 23.5–25.3 → 20.3–22.2 ns, disk rigid 36.4–36.8 → 31.7–32.7 (docs/performance.md).
 /// False: undecided, and then the general static filter would repeat the same computation, so
 /// the caller goes to the balls. Called before the identity and translation block (placed after
 /// it, the plane's identity query was 0.3–0.9 ns slower).
 template <class Shape>
-RAYFORM_INLINE bool certified_planar_crossing(const Transform& m, const ObjectRayBound& bound, const Ray& ray,
+RAYFORM_INLINE bool certified_planar_crossing(const Transform& m, const ObjectRayBound& bound,
+                                              const Eigen::Vector3d& face_normal, const Ray& ray,
                                               CertifiedAnswer& answer) {
   constexpr bool disk = std::is_same_v<Shape, Disk>;
   const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
@@ -361,8 +373,7 @@ RAYFORM_INLINE bool certified_planar_crossing(const Transform& m, const ObjectRa
   const Enclosure enclosed = enclosure(crossing.t, crossing.error);
   answer.t_lo = enclosed.lo;
   answer.t_hi = enclosed.hi;
-  answer.hit = Hit{crossing.t, at(ray, crossing.t), certified_world_normal<Shape>(m, Eigen::Vector3d::UnitZ()),
-                   point_on_plane(r, crossing.t, 0.0)};
+  answer.hit = Hit{crossing.t, at(ray, crossing.t), face_normal, point_on_plane(r, crossing.t, 0.0)};
   return true;
 }
 
@@ -425,12 +436,12 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
   // The plane and the disk under linear transforms: their filter's own path, then the balls.
   // Identity and translation: the plane's and the disk's own path, the box's filter with its
   // own radius (each falls through to the general path when it cannot decide).
-  constexpr bool planar = std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>;
+  constexpr bool planar = k_planar<Shape>;
   if constexpr (planar) {
     if (m.kind() != TransformKind::identity && m.kind() != TransformKind::translation) {
       if (prepared.bound.valid) {
         CertifiedAnswer answer;
-        if (detail::certified_planar_crossing<Shape>(m, prepared.bound, ray, answer)) {
+        if (detail::certified_planar_crossing<Shape>(m, prepared.bound, prepared.face_normal, ray, answer)) {
           return answer;
         }
       }
