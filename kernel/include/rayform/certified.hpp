@@ -193,6 +193,7 @@ Eigen::Vector3d part_normal(const Shape& shape, int part, const Eigen::Vector3d&
 /// computed once, here, rather than per ray, and so is the plane's and the disk's world normal
 /// (`face_normal`, detail::normal_to_world_inline(M, e_z): the normal of every hit a static
 /// filter decides, the same bits as forming it on each hit; an empty struct for other shapes).
+/// Make one with `certify`: its members are derived from the instance and must agree with it.
 struct NoFaceNormal {};
 template <class Shape>
 inline constexpr bool k_planar = std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>;
