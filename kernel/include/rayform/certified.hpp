@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <type_traits>
@@ -190,24 +191,34 @@ Eigen::Vector3d part_normal(const Shape& shape, int part, const Eigen::Vector3d&
 }  // namespace detail
 
 /// An instance prepared for certified queries: the object-ray bound of its transform is
-/// computed once, here, rather than per ray, and so is the plane's and the disk's world normal
-/// (`face_normal`, detail::normal_to_world_inline(M, e_z): the normal of every hit a static
-/// filter decides, the same bits as forming it on each hit; an empty struct for other shapes).
-/// Make one with `certify`: its members are derived from the instance and must agree with it.
+/// computed once, here, rather than per ray, and so are the world normals of the faces of a
+/// plane, a disk and a box (`face_normal`: detail::normal_to_world_inline(M, e_i) for the
+/// plane's and the disk's e_z and the box's e_x, e_y, e_z, the normal of every face hit a
+/// static filter decides, the same bits as forming it on each hit; −e_i's is the negation, bit
+/// for bit, the product by the inverse transpose and the normalisation being odd; an empty
+/// struct for other shapes). Make one with `certify`: its members are derived from the
+/// instance and must agree with it.
 struct NoFaceNormal {};
 template <class Shape>
 inline constexpr bool k_planar = std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>;
 template <class Shape>
+using FaceNormals =
+    std::conditional_t<k_planar<Shape>, Eigen::Vector3d,
+                       std::conditional_t<std::is_same_v<Shape, Box>, std::array<Eigen::Vector3d, 3>, NoFaceNormal>>;
+template <class Shape>
 struct CertifiedInstance {
   Instance<Shape> instance;
   ObjectRayBound bound;
-  std::conditional_t<k_planar<Shape>, Eigen::Vector3d, NoFaceNormal> face_normal{};
+  FaceNormals<Shape> face_normal{};
 };
 template <class Shape>
 CertifiedInstance<Shape> certify(const Instance<Shape>& instance) {
-  CertifiedInstance<Shape> prepared{instance, object_ray_bound(instance.world_from_object)};
+  const Transform& m = instance.world_from_object;
+  CertifiedInstance<Shape> prepared{instance, object_ray_bound(m)};
   if constexpr (k_planar<Shape>) {
-    prepared.face_normal = detail::normal_to_world_inline(instance.world_from_object, Eigen::Vector3d::UnitZ());
+    prepared.face_normal = detail::normal_to_world_inline(m, Eigen::Vector3d::UnitZ());
+  } else if constexpr (std::is_same_v<Shape, Box>) {
+    for (int i = 0; i < 3; ++i) prepared.face_normal[i] = detail::normal_to_world_inline(m, Eigen::Vector3d::Unit(i));
   }
   return prepared;
 }
@@ -474,7 +485,13 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
       const detail::Enclosure enclosed = detail::enclosure(f.t, f.error);
       answer.t_lo = enclosed.lo;
       answer.t_hi = enclosed.hi;
-      answer.hit = Hit{f.t, at(ray, f.t), detail::certified_world_normal<Shape>(m, f.normal), f.point};
+      if constexpr (std::is_same_v<Shape, Box>) {
+        // The box's object normal is ±e_axis exactly: its world normal, prepared (certify).
+        const int axis = f.normal.x() != 0 ? 0 : f.normal.y() != 0 ? 1 : 2;
+        answer.hit = Hit{f.t, at(ray, f.t), f.normal[axis] * prepared.face_normal[axis], f.point};
+      } else {
+        answer.hit = Hit{f.t, at(ray, f.t), detail::certified_world_normal<Shape>(m, f.normal), f.point};
+      }
       return answer;
     }
   }
