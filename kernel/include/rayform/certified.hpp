@@ -218,7 +218,9 @@ CertifiedInstance<Shape> certify(const Instance<Shape>& instance) {
   if constexpr (k_planar<Shape>) {
     prepared.face_normal = detail::normal_to_world_inline(m, Eigen::Vector3d::UnitZ());
   } else if constexpr (std::is_same_v<Shape, Box>) {
-    for (int i = 0; i < 3; ++i) prepared.face_normal[i] = detail::normal_to_world_inline(m, Eigen::Vector3d::Unit(i));
+    for (int i = 0; i < 3; ++i) {
+      prepared.face_normal[static_cast<std::size_t>(i)] = detail::normal_to_world_inline(m, Eigen::Vector3d::Unit(i));
+    }
   }
   return prepared;
 }
@@ -488,7 +490,8 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
       if constexpr (std::is_same_v<Shape, Box>) {
         // The box's object normal is ±e_axis exactly: its world normal, prepared (certify).
         const int axis = f.normal.x() != 0 ? 0 : f.normal.y() != 0 ? 1 : 2;
-        answer.hit = Hit{f.t, at(ray, f.t), f.normal[axis] * prepared.face_normal[axis], f.point};
+        answer.hit =
+            Hit{f.t, at(ray, f.t), f.normal[axis] * prepared.face_normal[static_cast<std::size_t>(axis)], f.point};
       } else {
         answer.hit = Hit{f.t, at(ray, f.t), detail::certified_world_normal<Shape>(m, f.normal), f.point};
       }
