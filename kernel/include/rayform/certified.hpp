@@ -290,25 +290,6 @@ template <class Shape>
                                                                      const Ray& ray) {
   return certified_by_balls(prepared, ray);
 }
-
-/// The world normal of a static-filter hit: normal_to_world's computation, forced inline for
-/// the plane and the disk and called for the rest. Measured on the AMD machine in `rayform
-/// bench`, interleaved runs of the two builds (docs/performance.md; not re-measured on the
-/// Intel one): forced inline, the certified plane's identity query went from 6.5 to 4.6 ns and
-/// the disk's from 12.2 to 10.0 ns (rigid 18.2 → 16.7);
-/// forced inline for every shape, the cone's rigid query went from 43 to 60 ns (GCC's inlining
-/// budget moves) and the sphere's did not change.
-template <class Shape>
-RAYFORM_INLINE Eigen::Vector3d certified_world_normal(const Transform& m, const Eigen::Vector3d& normal) {
-  if constexpr (std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) {
-    return normal_to_world_inline(m, normal);
-  } else {
-    return normal_to_world(m, normal);
-  }
-}
-}  // namespace detail
-
-namespace detail {
 /// The plane and the disk under an identity or translation transform, decided on the fast
 /// kernel's own arithmetic with a few bounds, before the static filter (which would first
 /// form the object ray's radii from the prepared bound, and return its result through
@@ -413,7 +394,7 @@ RAYFORM_INLINE bool certified_unrotated(const Instance<Shape>& instance, const R
   if constexpr (std::is_same_v<Shape, Box>) {
     answer.hit = Hit{f.t, at(ray, f.t), f.normal, f.point};
   } else {
-    answer.hit = Hit{f.t, at(ray, f.t), certified_world_normal<Shape>(m, f.normal), f.point};
+    answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, f.normal), f.point};
   }
   return true;
 }
@@ -487,13 +468,18 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
       const detail::Enclosure enclosed = detail::enclosure(f.t, f.error);
       answer.t_lo = enclosed.lo;
       answer.t_hi = enclosed.hi;
-      if constexpr (std::is_same_v<Shape, Box>) {
-        // The box's object normal is ±e_axis exactly: its world normal, prepared (certify).
+      // A face's world normal is the prepared one (certify): +z's for the plane and the disk,
+      // ±1 times e_axis's for the box, whose object normal is ±e_axis exactly. Other shapes
+      // call normal_to_world: forced inline for every shape, the cone's rigid query went from
+      // 43 to 60 ns (GCC's inlining budget moves) and the sphere's did not change.
+      if constexpr (k_planar<Shape>) {
+        answer.hit = Hit{f.t, at(ray, f.t), prepared.face_normal, f.point};
+      } else if constexpr (std::is_same_v<Shape, Box>) {
         const int axis = f.normal.x() != 0 ? 0 : f.normal.y() != 0 ? 1 : 2;
         answer.hit =
             Hit{f.t, at(ray, f.t), f.normal[axis] * prepared.face_normal[static_cast<std::size_t>(axis)], f.point};
       } else {
-        answer.hit = Hit{f.t, at(ray, f.t), detail::certified_world_normal<Shape>(m, f.normal), f.point};
+        answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, f.normal), f.point};
       }
       return answer;
     }
