@@ -338,7 +338,7 @@ TEST_CASE("Certified, quotient_error and slab_bound hold for every object ray wi
     const detail::SlabBound bound = detail::slab_bound(v, ro, rv);
     for (const double height : {-1.0, 1.0}) {
       const double numerator = height - o, t = numerator / v;
-      const double e = bound(numerator, t);
+      const double e = bound(t);
       CAPTURE(height, t, e);
       const exact::Rational worst = extreme(height, o, ro, v, rv, t);
       REQUIRE(worst <= exact::rational(e));
@@ -347,7 +347,11 @@ TEST_CASE("Certified, quotient_error and slab_bound hold for every object ray wi
   }
   // The bounds are within a factor 8 of the worst crossing in most draws (their R = 2·2^⌈·⌉/|ṽ|
   // is up to 4/|ṽ| where 1/(|ṽ| − r_v) is about 1/|ṽ|), so the test checks them where they are
-  // tight, not only far above the line: 37 661 of the 40 000 slab crossings with this seed.
+  // tight, not only far above the line: 38 109 of the 40 000 slab crossings with this seed
+  // (37 661 with the numerator's own term, before 2026-12-23). The slab bound's 4u·|t̃| is
+  // derived as 3u (2u from the numerator through |ṽ|/(|ṽ| − r_v) ≤ 2, u from the division); with
+  // 1u the test fails, with 2u it passes: its draws do not reach the factor 2 with both
+  // roundings at their worst.
   CHECK(near_the_line > 20000);
 }
 

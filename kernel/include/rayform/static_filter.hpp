@@ -301,28 +301,31 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
   return out;
 }
 
-/// quotient_error's bound for the two crossings fl(fl(±1 − õ_i)/ṽ_i) of a slab, its terms
-/// shared: a numerator ñ = fl(±1 − õ_i) is within u·|ñ| + r_o of the exact one, so with S =
-/// safety and R = 2·reciprocal_bound(ṽ_i), S·((S·(u·|ñ| + r_o) + |t̃|·r_v)·R + 2u·|t̃| + tiny)
-/// is C + A·|ñ| + B·|t̃| with C = S²·R·r_o + S·tiny, A = S²·R·u, B = S·(R·r_v + 2u): the same
-/// value in exact arithmetic, evaluated from non-negative terms in a dozen roundings, which
-/// the second factor S covers. The numerator needs no subnormal term (a rounded difference is
-/// exact where it underflows), and a product with one takes a microcode assist: with r_o +
-/// tiny in C, the identity box's query took twice as long. B ≥ 2u, so a bound is finite only
-/// where its crossing is (an infinite R makes R·0 NaN), and a sum of bounds only where every
-/// one is. Against two quotient_error calls and four finiteness tests per slab: 495 → 420
-/// instructions per rigid box query (callgrind, a scratch loop), certified/fast 1.81–1.84 →
-/// 1.45–1.47 in `rayform bench --primitive box` (docs/performance.md).
+/// The bound for the two crossings t̃ = fl(ñ/ṽ_i), ñ = fl(±1 − õ_i), of a slab, one multiply-add
+/// per crossing: with q = ñ/ṽ_i, |t̃ − q| ≤ u·|t̃| + 2^-1075; the numerator ñ is within u·|ñ| +
+/// r_o of the exact ±1 − o_i (a rounded difference is within u of its result, and exact where it
+/// underflows), so quotient_error's |q − t*| ≤ (u·|ñ| + r_o + |q|·r_v)/(|ṽ_i| − r_v); and as
+/// |ṽ_i| > 2r_v, u·|ñ|/(|ṽ_i| − r_v) = u·|q|·|ṽ_i|/(|ṽ_i| − r_v) ≤ 2u·|q|, while 1/(|ṽ_i| − r_v)
+/// ≤ 2/|ṽ_i| ≤ R = 2·reciprocal_bound(ṽ_i). With |q| ≤ (1 + u)·|t̃| + 2^-1075 and R·r_v < 2:
+/// |t̃ − t*| ≤ R·r_o + S·(R·r_v + 3u)·|t̃| + 2^-1073, S = safety ≥ 1 + u. Evaluated as C + B·|t̃|
+/// with C = S²·R·r_o + S·tiny and B = S·(S·R·r_v + 4u) ≥ S²·(R·r_v + 3u), from non-negative
+/// terms in a dozen roundings, which the outer S covers. The numerator's u·|ñ| becomes 2u·|t̃|
+/// through the quotient itself, where its own term A·|ñ|, A = S²·R·u (up to 4u·|t̃|, R being up
+/// to 4/|ṽ_i|), cost a multiply-add and an absolute value per crossing until 2026-12-23. No
+/// subnormal term multiplies R: a product with one takes a microcode assist (with r_o + tiny
+/// in C, the identity box's query took twice as long). B ≥ 4u, so a bound is finite only where
+/// its crossing is (an infinite R makes R·0 NaN), and a sum of bounds only where every one is.
+/// Against two quotient_error calls and four finiteness tests per slab: 495 → 420 instructions
+/// per rigid box query (callgrind, a scratch loop), certified/fast 1.81–1.84 → 1.45–1.47 in
+/// `rayform bench --primitive box` (docs/performance.md).
 struct SlabBound {
-  double c, a, b;
-  RAYFORM_INLINE double operator()(double numerator, double t) const {
-    return c + a * std::abs(numerator) + b * std::abs(t);
-  }
+  double c, b;
+  RAYFORM_INLINE double operator()(double t) const { return c + b * std::abs(t); }
 };
 RAYFORM_INLINE SlabBound slab_bound(double v, double ro, double rv) {
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   const double r = 2 * reciprocal_bound(v);
-  return {safety * safety * r * ro + safety * tiny, safety * safety * r * u, safety * (r * rv + 2 * u)};
+  return {safety * safety * r * ro + safety * tiny, safety * (safety * r * rv + 4 * u)};
 }
 
 /// The box's static filter, on the fast kernel's own slab arithmetic (unit_cube_slabs, the same
@@ -369,7 +372,7 @@ RAYFORM_INLINE StaticFilter box_static_filter(const Ray& r, double ro, double rv
     const double n_low = -1 - o, n_high = 1 - o;
     const double low = n_low / v, high = n_high / v;
     const SlabBound bound = slab_bound(v, ro, rv);
-    const double e_low = bound(n_low, low), e_high = bound(n_high, high);
+    const double e_low = bound(low), e_high = bound(high);
     // An overflowed crossing (a subnormal ṽ_i) is not the exact one's double, and a NaN or
     // infinite bound would vanish in the max below: neither decides (slab_bound: the sum of
     // the bounds is finite only where every crossing and bound is).
@@ -491,7 +494,7 @@ RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
   }
   const double low = plane_crossing(r, -1.0), high = plane_crossing(r, 1.0);
   const SlabBound bound = slab_bound(v.z(), ro, rv);
-  const double e_low = bound(-1 - o.z(), low), e_high = bound(1 - o.z(), high);
+  const double e_low = bound(low), e_high = bound(high);
   if (!(e_low + e_high < k_infinity)) return span;  // an overflowed crossing or bound (slab_bound)
   span.outcome = SpanOutcome::found;
   if (v.z() > 0) {
