@@ -1245,10 +1245,12 @@ RAYFORM_INLINE std::optional<Hit> curved_hit(const Instance<Shape>& instance, co
       if (sphere.usable) return world_sphere_hit(instance, sphere, ray, found);
     }
   }
-  const Vector3Pair direction{r.direction, Eigen::Vector3d::Zero()};
   if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
+    // The world direction, the object ray's here bit for bit, read from the world ray.
+    const Vector3Pair direction{ray.direction, Eigen::Vector3d::Zero()};
     return refined_hit<false>(instance, ray, found, object_point_pair(m, ray, found.hit.t, r), direction, {0, 0});
   }
+  const Vector3Pair direction{r.direction, Eigen::Vector3d::Zero()};
   return refined_hit<true>(instance, ray, found, object_point_pair(m, ray, found.hit.t, r), direction, {0, 0},
                            prepared ? &prepared->inverse : nullptr, prepared ? prepared->side_scale : -1);
 }

@@ -226,19 +226,6 @@ CertifiedInstance<Shape> certify(const Instance<Shape>& instance) {
 }
 
 namespace detail {
-/// normal_to_world, kept out of line: the cone's certified hit takes its world normal through
-/// this call. GCC 12 inlined normal_to_world into the bench's cone query, where the rigid,
-/// similarity and affine queries then took 45–46 ns; through this call, 33–35 (identity and
-/// translation 28.0 → 28.5–28.8, which the call costs them). The same call for the cylinder
-/// made its transformed queries 33 → 45 ns, and for the sphere changed nothing, so they keep
-/// the inline one; inline for the cone's identity and translation and out of line for the rest,
-/// all five went to 30–49. Measured with `rayform bench --primitive P --seconds 1`, pinned, two
-/// runs alternating with the build without it (docs/performance.md). The same function, so the
-/// same bits.
-[[gnu::noinline]] inline Eigen::Vector3d normal_to_world_out_of_line(const Transform& m, double x, double y, double z) {
-  return normal_to_world_inline(m, Eigen::Vector3d(x, y, z));
-}
-
 /// The exact fallback: rationals decide hit/miss and the part and bracket t between adjacent
 /// doubles; t is then the correctly rounded one, and the normal is the part's at the point
 /// of the refined object ray. Kept out of line: it runs on few rays.
@@ -482,19 +469,17 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
       answer.t_lo = enclosed.lo;
       answer.t_hi = enclosed.hi;
       // A face's world normal is the prepared one (certify): +z's for the plane and the disk,
-      // ±1 times e_axis's for the box, whose object normal is ±e_axis exactly. The cone calls
-      // normal_to_world out of line (detail::normal_to_world_out_of_line, which says why), the
-      // other shapes inline: forced inline for every shape, the cone's rigid query went from
-      // 43 to 60 ns (GCC's inlining budget moves) and the sphere's did not change.
+      // ±1 times e_axis's for the box, whose object normal is ±e_axis exactly. Other shapes
+      // call normal_to_world: forced inline for every shape, the cone's rigid query went from
+      // 43 to 60 ns (GCC's inlining budget moves) and the sphere's did not change. (Out of line
+      // for the cone, 45 → 33 ns on 2026-12-23, until apply_affine removed the stall that made
+      // the inline one slow: then inline was 0.2–1 ns faster on every cone row.)
       if constexpr (k_planar<Shape>) {
         answer.hit = Hit{f.t, at(ray, f.t), prepared.face_normal, f.point};
       } else if constexpr (std::is_same_v<Shape, Box>) {
         const int axis = f.normal.x() != 0 ? 0 : f.normal.y() != 0 ? 1 : 2;
         answer.hit =
             Hit{f.t, at(ray, f.t), f.normal[axis] * prepared.face_normal[static_cast<std::size_t>(axis)], f.point};
-      } else if constexpr (std::is_same_v<Shape, Cone>) {
-        const Eigen::Vector3d& n = f.normal;
-        answer.hit = Hit{f.t, at(ray, f.t), detail::normal_to_world_out_of_line(m, n.x(), n.y(), n.z()), f.point};
       } else {
         answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, f.normal), f.point};
       }

@@ -36,6 +36,21 @@ RAYFORM_INLINE Eigen::Vector3d apply_linear(const M& m, const Eigen::Vector3d& v
   for (int i = 0; i < 3; ++i) r[i] = fast_mul_add(m(i, 2), v.z(), fast_mul_add(m(i, 1), v.y(), m(i, 0) * v.x()));
   return r;
 }
+/// The affine map of the matrix (any type with at least three rows and four columns) applied to
+/// the point p: apply_linear's sum in its order, then the translation m_i3 added, per component,
+/// as apply_linear(m, p) + (m_03, m_13, m_23) rounds. Written per component: from that Eigen sum,
+/// GCC 12 stored the three sums as scalars and added the translation with a 16-byte load of two
+/// of them, a load no store can forward, at the head of transformed queries (the certified
+/// cylinder's rigid query in a scratch loop 43 → 28 ns, the bench's certified cone 45 → 34:
+/// docs/performance.md).
+template <class M>
+RAYFORM_INLINE Eigen::Vector3d apply_affine(const M& m, const Eigen::Vector3d& p) {
+  Eigen::Vector3d r;
+  for (int i = 0; i < 3; ++i) {
+    r[i] = fast_mul_add(m(i, 2), p.z(), fast_mul_add(m(i, 1), p.y(), m(i, 0) * p.x())) + m(i, 3);
+  }
+  return r;
+}
 /// The transposed linear part applied to v, in the same order: m_2i·v2 + (m_1i·v1 + m_0i·v0).
 RAYFORM_INLINE Eigen::Vector3d apply_linear_transposed(const Eigen::Matrix4d& m, const Eigen::Vector3d& v) {
   Eigen::Vector3d r;
@@ -57,7 +72,7 @@ RAYFORM_INLINE Ray to_object_space(TransformKind kind, const M& inverse, const R
     case TransformKind::translation:
       return {ray.origin + translation(), ray.direction, ray.t_min, ray.t_max};
     default:
-      return {apply_linear(inverse, ray.origin) + translation(), apply_linear(inverse, ray.direction), ray.t_min,
+      return {apply_affine(inverse, ray.origin), apply_linear(inverse, ray.direction), ray.t_min,
               ray.t_max};
   }
 }
