@@ -660,7 +660,7 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   Eigen::Vector3d g = part_gradient(general, found, object_point);
   // The cone's apex, or a sphere or cylinder point that cancelled onto the centre or the axis
   // (an origin beyond about 2^53 object units, nonzero_normal): the kernel's normal.
-  const bool zero = g.isZero(0.0);
+  const bool zero = is_zero_vector(g);
   if (zero) g = found.hit.normal;
   if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
     if (found.kind == PartKind::face) return Hit{t, at(ray, t), g, object_point};  // ±e_axis: unit
@@ -1127,20 +1127,24 @@ RAYFORM_INLINE std::optional<Hit> world_sphere_hit(const Instance<Shape>& instan
   }
   const double t = s0 - correction;
   if (!in_interval(ray, t)) return fast_answer(instance, ray);
-  Eigen::Vector3d offset;
-  for (int i = 0; i < 3; ++i) offset[i] = (w.hi[i] - delta * d[i]) + w.lo[i];
+  // The object point A⁻¹·(w − δ·d) by the kernel's inverse X, as X·w − δ·(X·d): neither
+  // product waits for the step δ, so one FMA follows it (the normal's form, below).
   const Eigen::Matrix4d& x = m.object_from_world();
+  const Eigen::Vector3d w_sum(w.hi[0] + w.lo[0], w.hi[1] + w.lo[1], w.hi[2] + w.lo[2]);
   Eigen::Vector3d object_point;
-  for (int i = 0; i < 3; ++i) object_point[i] = (x(i, 0) * offset[0] + x(i, 1) * offset[1]) + x(i, 2) * offset[2];
+  for (int i = 0; i < 3; ++i) {
+    const double at_w = (x(i, 0) * w_sum[0] + x(i, 1) * w_sum[1]) + x(i, 2) * w_sum[2];
+    const double along = (x(i, 0) * d[0] + x(i, 1) * d[1]) + x(i, 2) * d[2];
+    object_point[i] = std::fma(-delta, along, at_w);
+  }
   // ∇F/2 at the refined point: |·|² = r + wᵀHw to first order there (F = 0 up to its
   // roundings, and |H_ij| ≤ 2^-40), so unit_normal_near's |e| is about 2^-26 (ρ's) or less.
   // Formed as (I + H)·(w_hi + w_lo) − δ·(I + H)·d, whose products do not wait for δ: one FMA
   // after the step, rather than the point and H's product (the normal's chain is the hit's
   // longest).
-  const Eigen::Vector3d at_w(w.hi[0] + w.lo[0], w.hi[1] + w.lo[1], w.hi[2] + w.lo[2]);
-  const Eigen::Vector3d h_at_w = h_times(at_w), h_d = h_times(d);
+  const Eigen::Vector3d h_at_w = h_times(w_sum), h_d = h_times(d);
   Eigen::Vector3d gradient;
-  for (int i = 0; i < 3; ++i) gradient[i] = std::fma(-delta, d[i] + h_d[i], at_w[i] + h_at_w[i]);
+  for (int i = 0; i < 3; ++i) gradient[i] = std::fma(-delta, d[i] + h_d[i], w_sum[i] + h_at_w[i]);
   const Eigen::Vector3d normal = unit_normal_near(gradient, sphere.rho, sphere.rho_squared);
   return Hit{t, at(ray, t), normal, object_point};
 }

@@ -183,7 +183,7 @@ Eigen::Vector3d part_normal(const Shape& shape, int part, const Eigen::Vector3d&
   if constexpr (std::is_same_v<Shape, Cylinder>) return {p.x(), p.y(), 0};
   if constexpr (std::is_same_v<Shape, Cone>) {
     const Eigen::Vector3d g(2 * p.x(), 2 * p.y(), (1 - p.z()) / 2);
-    return g.isZero(0.0) ? Eigen::Vector3d::UnitZ() : g;
+    return is_zero_vector(g) ? Eigen::Vector3d::UnitZ() : g;
   }
   if constexpr (std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>) return Eigen::Vector3d::UnitZ();
   return p;  // the sphere

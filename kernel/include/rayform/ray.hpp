@@ -12,6 +12,11 @@ namespace rayform {
 template <class T>
 using Vector3 = Eigen::Matrix<T, 3, 1>;
 
+/// Whether every component of v is zero (a NaN is not), as v.isZero(0) says. GCC 12 kept
+/// Eigen's isZero out of line in the accurate mode's hit paths (41 calls in the bench's code),
+/// and a call there makes the caller store and reload every live floating-point register.
+inline bool is_zero_vector(const Vector3<double>& v) { return v.x() == 0 && v.y() == 0 && v.z() == 0; }
+
 /// r(t) = origin + t·direction for t in the open interval (t_min, t_max). The direction may have
 /// any non-zero length: it is never normalised, so t means the same in world and object space.
 template <class T = double>

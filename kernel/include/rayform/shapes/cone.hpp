@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <type_traits>
 
 #include "rayform/shapes/disk.hpp"
 #include "rayform/shapes/quadratic.hpp"
@@ -61,7 +62,13 @@ struct Cone {
   template <class T>
   static Vector3<T> side_normal(const Vector3<T>& p) {
     const Vector3<T> gradient(T(2) * p.x(), T(2) * p.y(), (T(1) - p.z()) / T(2));
-    return gradient.isZero(T(0)) ? Vector3<T>::UnitZ() : gradient;
+    bool zero = false;
+    if constexpr (std::is_same_v<T, double>) {
+      zero = is_zero_vector(gradient);  // inline (is_zero_vector)
+    } else {
+      zero = gradient.isZero(T(0));
+    }
+    return zero ? Vector3<T>::UnitZ() : gradient;
   }
 };
 
