@@ -348,10 +348,10 @@ TEST_CASE("Certified, quotient_error and slab_bound hold for every object ray wi
   // The bounds are within a factor 8 of the worst crossing in most draws (their R = 2·2^⌈·⌉/|ṽ|
   // is up to 4/|ṽ| where 1/(|ṽ| − r_v) is about 1/|ṽ|), so the test checks them where they are
   // tight, not only far above the line: 38 109 of the 40 000 slab crossings with this seed
-  // (37 661 with the numerator's own term, before 2026-12-23). The slab bound's 4u·|t̃| is
-  // derived as 3u (2u from the numerator through |ṽ|/(|ṽ| − r_v) ≤ 2, u from the division); with
-  // 1u the test fails, with 2u it passes: its draws do not reach the factor 2 with both
-  // roundings at their worst.
+  // (37 661 with the numerator's own term, before 2026-12-23). The slab bound's 4u·|t̃| carries
+  // a margin: 2u (the numerator's rounding and the division's) suffices, the rest of the factor
+  // |ṽ|/(|ṽ| − r_v) being u times the r_v term (slab_bound). Cut to 1u, the test fails; at 2u it
+  // passes, as it should.
   CHECK(near_the_line > 20000);
 }
 

@@ -1131,12 +1131,11 @@ RAYFORM_INLINE std::optional<Hit> world_sphere_hit(const Instance<Shape>& instan
   // product waits for the step δ, so one FMA follows it (the normal's form, below).
   const Eigen::Matrix4d& x = m.object_from_world();
   const Eigen::Vector3d w_sum(w.hi[0] + w.lo[0], w.hi[1] + w.lo[1], w.hi[2] + w.lo[2]);
+  const auto x_row = [&x](int i, const Eigen::Vector3d& y) RAYFORM_INLINE_LAMBDA {
+    return (x(i, 0) * y[0] + x(i, 1) * y[1]) + x(i, 2) * y[2];
+  };
   Eigen::Vector3d object_point;
-  for (int i = 0; i < 3; ++i) {
-    const double at_w = (x(i, 0) * w_sum[0] + x(i, 1) * w_sum[1]) + x(i, 2) * w_sum[2];
-    const double along = (x(i, 0) * d[0] + x(i, 1) * d[1]) + x(i, 2) * d[2];
-    object_point[i] = std::fma(-delta, along, at_w);
-  }
+  for (int i = 0; i < 3; ++i) object_point[i] = std::fma(-delta, x_row(i, d), x_row(i, w_sum));
   // ∇F/2 at the refined point: |·|² = r + wᵀHw to first order there (F = 0 up to its
   // roundings, and |H_ij| ≤ 2^-40), so unit_normal_near's |e| is about 2^-26 (ρ's) or less.
   // Formed as (I + H)·(w_hi + w_lo) − δ·(I + H)·d, whose products do not wait for δ: one FMA

@@ -31,9 +31,13 @@ Instance(Shape, Transform) -> Instance<Shape>;
 /// CPU has them): Eigen's matrix product may reassociate and fuse differently per build, and
 /// the batch version of the kernel must round exactly as this one does.
 template <class M>
+RAYFORM_INLINE double linear_row(const M& m, int i, const Eigen::Vector3d& v) {
+  return fast_mul_add(m(i, 2), v.z(), fast_mul_add(m(i, 1), v.y(), m(i, 0) * v.x()));
+}
+template <class M>
 RAYFORM_INLINE Eigen::Vector3d apply_linear(const M& m, const Eigen::Vector3d& v) {
   Eigen::Vector3d r;
-  for (int i = 0; i < 3; ++i) r[i] = fast_mul_add(m(i, 2), v.z(), fast_mul_add(m(i, 1), v.y(), m(i, 0) * v.x()));
+  for (int i = 0; i < 3; ++i) r[i] = linear_row(m, i, v);
   return r;
 }
 /// The affine map of the matrix (any type with at least three rows and four columns) applied to
@@ -46,9 +50,7 @@ RAYFORM_INLINE Eigen::Vector3d apply_linear(const M& m, const Eigen::Vector3d& v
 template <class M>
 RAYFORM_INLINE Eigen::Vector3d apply_affine(const M& m, const Eigen::Vector3d& p) {
   Eigen::Vector3d r;
-  for (int i = 0; i < 3; ++i) {
-    r[i] = fast_mul_add(m(i, 2), p.z(), fast_mul_add(m(i, 1), p.y(), m(i, 0) * p.x())) + m(i, 3);
-  }
+  for (int i = 0; i < 3; ++i) r[i] = linear_row(m, i, p) + m(i, 3);
   return r;
 }
 /// The transposed linear part applied to v, in the same order: m_2i·v2 + (m_1i·v1 + m_0i·v0).

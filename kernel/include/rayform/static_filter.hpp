@@ -309,7 +309,10 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
 /// ≤ 2/|ṽ_i| ≤ R = 2·reciprocal_bound(ṽ_i). With |q| ≤ (1 + u)·|t̃| + 2^-1075 and R·r_v < 2:
 /// |t̃ − t*| ≤ R·r_o + S·(R·r_v + 3u)·|t̃| + 2^-1073, S = safety ≥ 1 + u. Evaluated as C + B·|t̃|
 /// with C = S²·R·r_o + S·tiny and B = S·(S·R·r_v + 4u) ≥ S²·(R·r_v + 3u), from non-negative
-/// terms in a dozen roundings, which the outer S covers. The numerator's u·|ñ| becomes 2u·|t̃|
+/// terms in a dozen roundings, which the outer S covers. (A sharper step also holds:
+/// |ṽ_i|/(|ṽ_i| − r_v) = 1 + r_v/(|ṽ_i| − r_v) ≤ 1 + R·r_v, and the excess u·|q|·R·r_v is u times
+/// the r_v term, so 2u·|t̃| with an S² on R·r_v would do; 4u keeps the simpler derivation's
+/// margin, at most 2u·|t̃| more per crossing.) The numerator's u·|ñ| becomes 2u·|t̃|
 /// through the quotient itself, where its own term A·|ñ|, A = S²·R·u (up to 4u·|t̃|, R being up
 /// to 4/|ṽ_i|), cost a multiply-add and an absolute value per crossing until 2026-12-23. No
 /// subnormal term multiplies R: a product with one takes a microcode assist (with r_o + tiny

@@ -64,7 +64,7 @@ struct Cone {
     const Vector3<T> gradient(T(2) * p.x(), T(2) * p.y(), (T(1) - p.z()) / T(2));
     bool zero = false;
     if constexpr (std::is_same_v<T, double>) {
-      zero = is_zero_vector(gradient);  // inline (is_zero_vector)
+      zero = is_zero_vector(gradient);  // inline, not Eigen's isZero call (is_zero_vector)
     } else {
       zero = gradient.isZero(T(0));
     }
