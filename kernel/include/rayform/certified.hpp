@@ -477,7 +477,10 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
       if constexpr (k_planar<Shape>) {
         answer.hit = Hit{f.t, at(ray, f.t), prepared.face_normal, f.point};
       } else if constexpr (std::is_same_v<Shape, Box>) {
-        const int axis = f.normal.x() != 0 ? 0 : f.normal.y() != 0 ? 1 : 2;
+        // The face's axis by arithmetic, not a branch per axis (random across benign hits):
+        // box rigid certified/fast 1.26–1.27 → 1.24 in rayform bench.
+        const bool x_zero = f.normal.x() == 0, y_zero = f.normal.y() == 0;
+        const int axis = int(x_zero) + int(x_zero & y_zero);
         answer.hit =
             Hit{f.t, at(ray, f.t), f.normal[axis] * prepared.face_normal[static_cast<std::size_t>(axis)], f.point};
       } else {

@@ -392,8 +392,11 @@ RAYFORM_INLINE StaticFilter box_static_filter(const Ray& r, double ro, double rv
     out.outcome = Outcome::miss;
     return out;
   }
-  if (exceeds(s.entry, e_entry, s.exit, e_exit)) {
-    out.outcome = Outcome::miss;  // the exact line misses the closed cube
+  // The kernel's order first: a decided miss needs entry > exit, and the hit-or-miss branch,
+  // which benign rays mispredict, then waits for the crossings only, not for their bounds
+  // (rayform bench: box rigid certified/fast 1.30–1.32 → 1.26–1.27, docs/performance.md).
+  if (!(s.entry <= s.exit)) {  // the kernel's miss (or NaN)
+    if (exceeds(s.entry, e_entry, s.exit, e_exit)) out.outcome = Outcome::miss;  // the exact line's too
     return out;
   }
   if (!exceeds(s.exit, e_exit, s.entry, e_entry)) return out;  // near an edge or corner
