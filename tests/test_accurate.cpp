@@ -562,6 +562,37 @@ TEST_CASE("Accurate, grazing rays whose fast t lies between two nearly equal roo
   }
 }
 
+TEST_CASE("Accurate, rays from a sphere's surface: Newton steps from a fast t that is mostly rounding",
+          "[accurate][reference]") {
+  // Outside the mode's promise (rays starting on the surface), but the steps must not be
+  // refused there: the fast t of about 10⁻¹⁶ is rounding noise of a root the exact line has at
+  // 3·10⁻¹⁷ to 3·10⁻¹⁵, and the steps to it move the object point by 10⁻¹⁶ of the unit
+  // sphere. Measured against |s0| alone, refined_hit's basin test took them for a jump out of
+  // the root's basin and answered fast, t 4·10¹⁴ to 10¹⁶ ulps off. Three cases of `rayform
+  // generate surface --shape sphere --cases 1000 --seed 1`, written out; the exact t is the
+  // reference's. The bound is the scale of the steps' stopping test (a last step below 2^-32
+  // of t): measured, 3, 0 and 17 ulps, where the fast t is off by a factor of 1 to 5.
+  const cases::Evaluator accurate = cases::evaluator("accurate"), fast = cases::evaluator("fast");
+  for (const char* line : {
+           R"({"id":"surface-sphere-0","shape":"sphere","transform":[{"scale":[0.7987848286193748,0.18741919696793544,0.18524789768721597]},{"rotate_x":148.08889724802367},{"rotate_y":-53.67667903814895},{"rotate_z":-172.43127776997827},{"translate":[1.3969429740419326,-8.511499198576665,-0.5849573501953529]}],"ray":{"origin":[1.3979532433963404,-8.377896148230011,-0.8155147925343085],"direction":[0.32140256931792943,-0.12144997724799231,-0.48112543822763915],"t_min":0.0}})",
+           R"({"id":"surface-sphere-8","shape":"sphere","transform":[{"scale":[2.7920443578906413,2.0722465582324237,5.830135267377182]},{"rotate_x":4.755437084239304},{"rotate_y":-162.84287501106135},{"rotate_z":-46.905999292854204},{"translate":[-2.10552046385593,-2.6794506440703234,2.283674748428119]}],"ray":{"origin":[-3.402748056860741,-1.7051356763284686,-3.287386541190112],"direction":[1.556237190480267,-1.1278443880951827,4.896995266572436],"t_min":0.0}})",
+           R"({"id":"surface-sphere-996","shape":"sphere","transform":[{"scale":[0.9308131685855939,0.1069592971002557,0.6163797021143566]},{"rotate_x":88.24511603529311},{"rotate_y":112.58278719244242},{"rotate_z":55.43057746783276},{"translate":[-3.7663217555018393,-5.363497318617768,-9.149023896568385]}],"ray":{"origin":[-3.218758476219019,-5.485874633234326,-8.74839359905888],"direction":[-0.28378828738562517,0.0001444318038580539,-0.3696967224881983],"t_min":0.0}})",
+       }) {
+    const cases::Case c = cases::parse_case(nlohmann::json::parse(line));
+    CAPTURE(c.id.dump());
+    const auto exact = cases::exact_answer(c);
+    const auto a = accurate(c), f = fast(c);
+    REQUIRE(exact.hit.has_value());
+    REQUIRE(a.has_value());
+    REQUIRE(f.has_value());
+    const double exact_t = exact.hit->rounded.t;
+    CAPTURE(a->t, f->t, exact_t);
+    REQUIRE(exact_t < 1e-14);  // the near root, the one the fast kernel rounded
+    REQUIRE(std::abs(a->t - exact_t) <= 0x1p-32 * exact_t);
+    REQUIRE(std::abs(f->t - exact_t) > 0.5 * exact_t);  // so the cases test the steps
+  }
+}
+
 namespace {
 
 /// R·diag(s) + c for the rotation Rz(z)·Ry(y)·Rx(x) (radians), given as a matrix (so that the

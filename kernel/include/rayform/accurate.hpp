@@ -638,12 +638,22 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
       delta = newton_step();
       if (delta * first < 0 && std::abs(delta) > 0.45 * std::abs(first)) return fast_answer(instance, ray);
       correction += delta;
-      // Steps that moved s by more than 2^-10 of it left the fast root's basin (a fast t is off
-      // by 10⁻⁵ of it at most where this mode promises anything): the fast answer. The fuzz
-      // target's cone hit at its apex, an object direction of 10⁶⁹, had a slope of 4·10⁻²⁸¹
-      // there and stepped t from 2^-230 to 2^818, with a NaN normal.
-      if (!(std::abs(correction) <= 0x1p-10 * std::abs(s0))) return fast_answer(instance, ray);
       if (!(std::abs(delta) > 0x1p-32 * std::abs(s0))) break;
+    }
+    // Steps that moved the object point by more than 2^-10 of the larger of its distance along
+    // the line (|s0|·|v|) and from the object's origin (|p|) left the fast root's basin (a fast
+    // t is off by 10⁻⁵ of it at most where this mode promises anything): the fast answer. The
+    // fuzz target's cone hit at its apex, an object direction of 10⁶⁹, had a slope of 4·10⁻²⁸¹
+    // there and stepped t from 2^-230 to 2^818, with a NaN normal (a NaN correction fails the
+    // test too). The |p| term is for a ray from the surface, whose fast s0 of about 10⁻¹⁶ is
+    // mostly rounding: measured against |s0| alone, its steps to the exact root (8.4·10⁻¹⁶ to
+    // 1.7·10⁻¹⁶, the point moving by 10⁻¹⁶ of the unit sphere) gave the fast answer, and the
+    // surface family's accurate sphere went from a t p99 of 112 ulps to 2·10¹⁶ (docs/report.md).
+    // Tested once, after the steps: tested in each step it cost the sphere's affine query
+    // about 0.2 ns (rayform bench, 25.4 against 25.2 ns).
+    const double speed = v.cwiseAbs().maxCoeff();
+    if (!(std::abs(correction) * speed <= 0x1p-10 * std::max(std::abs(s0) * speed, p.hi.cwiseAbs().maxCoeff()))) {
+      return fast_answer(instance, ray);
     }
   }
   double t = s0 - correction;
@@ -1239,6 +1249,21 @@ PreparedParts<Shape> prepared_parts(const Transform& m) {
 /// or a mesh's triangle, made accurate: the sphere's world-space quadric under rigid and
 /// similarity transforms (world_sphere_hit), else refined_hit.
 template <class Shape>
+RAYFORM_INLINE std::optional<Hit> object_space_hit(const Instance<Shape>& instance, const PreparedParts<Shape>* prepared,
+                                                   const Ray& ray, const Ray& r, const PartHit& found);
+/// object_space_hit out of line and cold, for a sphere under a rigid or similarity transform
+/// whose world quadric is not usable (seldom: world_sphere). Inline, refined_hit's code in
+/// those two queries moved their time with changes to it that they never run: the basin
+/// test's few instructions in its loop of further steps made both 24.2 → 25.0 ns; out of line
+/// they take 22.4–22.6 (rayform bench, two interleaved runs).
+template <class Shape>
+[[gnu::noinline, gnu::cold]] std::optional<Hit> object_space_hit_cold(const Instance<Shape>& instance,
+                                                                      const PreparedParts<Shape>* prepared,
+                                                                      const Ray& ray, const Ray& r,
+                                                                      const PartHit& found) {
+  return object_space_hit(instance, prepared, ray, r, found);
+}
+template <class Shape>
 RAYFORM_INLINE std::optional<Hit> curved_hit(const Instance<Shape>& instance, const PreparedParts<Shape>* prepared,
                                                 const Ray& ray, const Ray& r, const PartHit& found) {
   const Transform& m = instance.world_from_object;
@@ -1246,8 +1271,16 @@ RAYFORM_INLINE std::optional<Hit> curved_hit(const Instance<Shape>& instance, co
     if (m.kind() == TransformKind::rigid || m.kind() == TransformKind::similarity) {
       const WorldSphere sphere = prepared ? prepared->sphere : world_sphere(m);
       if (sphere.usable) return world_sphere_hit(instance, sphere, ray, found);
+      return object_space_hit_cold(instance, prepared, ray, r, found);
     }
   }
+  return object_space_hit(instance, prepared, ray, r, found);
+}
+/// curved_hit by refined_hit, in object space.
+template <class Shape>
+RAYFORM_INLINE std::optional<Hit> object_space_hit(const Instance<Shape>& instance, const PreparedParts<Shape>* prepared,
+                                                   const Ray& ray, const Ray& r, const PartHit& found) {
+  const Transform& m = instance.world_from_object;
   if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
     // The world direction, the object ray's here bit for bit, read from the world ray.
     const Vector3Pair direction{ray.direction, Eigen::Vector3d::Zero()};
