@@ -1245,9 +1245,6 @@ PreparedParts<Shape> prepared_parts(const Transform& m) {
   return parts;
 }
 
-/// A fast hit `found` on a curved part (the sphere, the sides of the cylinder and the cone)
-/// or a mesh's triangle, made accurate: the sphere's world-space quadric under rigid and
-/// similarity transforms (world_sphere_hit), else refined_hit.
 template <class Shape>
 RAYFORM_INLINE std::optional<Hit> object_space_hit(const Instance<Shape>& instance, const PreparedParts<Shape>* prepared,
                                                    const Ray& ray, const Ray& r, const PartHit& found);
@@ -1263,6 +1260,9 @@ template <class Shape>
                                                                       const PartHit& found) {
   return object_space_hit(instance, prepared, ray, r, found);
 }
+/// A fast hit `found` on a curved part (the sphere, the sides of the cylinder and the cone)
+/// or a mesh's triangle, made accurate: the sphere's world-space quadric under rigid and
+/// similarity transforms (world_sphere_hit), else refined_hit.
 template <class Shape>
 RAYFORM_INLINE std::optional<Hit> curved_hit(const Instance<Shape>& instance, const PreparedParts<Shape>* prepared,
                                                 const Ray& ray, const Ray& r, const PartHit& found) {
