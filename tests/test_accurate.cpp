@@ -49,6 +49,23 @@ FaithfulHit require_faithful(const cases::Evaluator& accurate, const cases::Case
   return {hit, exact.hit->rounded.t};
 }
 
+/// A case written out as `rayform generate` writes it, which the exact line, the accurate mode
+/// and the fast mode all hit: its id, the exact answer's correctly rounded t and the modes' t.
+struct HitTs {
+  std::string id;
+  double exact = 0, accurate = 0, fast = 0;
+};
+HitTs hit_ts(const char* line) {
+  const cases::Case c = cases::parse_case(nlohmann::json::parse(line));
+  CAPTURE(c.id.dump());
+  const auto exact = cases::exact_answer(c);
+  const auto a = cases::evaluator("accurate")(c), f = cases::evaluator("fast")(c);
+  REQUIRE(exact.hit.has_value());
+  REQUIRE(a.has_value());
+  REQUIRE(f.has_value());
+  return {c.id.dump(), exact.hit->rounded.t, a->t, f->t};
+}
+
 /// A benign case's object-space ray placed in the world by `m` instead of its own transform:
 /// origin A·o + c and direction A·v, rounded once per component.
 cases::Case placed(const cases::Case& benign, const Transform& m) {
@@ -543,22 +560,14 @@ TEST_CASE("Accurate, grazing rays whose fast t lies between two nearly equal roo
   // of the way back, leaving t 1.5·10¹⁴ to 3.6·10¹⁴ ulps off where the fast t is 2.2·10⁷ to
   // 4.5·10⁷ ulps off (refined_hit now answers fast there: a second step against the first by
   // more than 0.45 of it). The exact t is the reference's.
-  const cases::Evaluator accurate = cases::evaluator("accurate"), fast = cases::evaluator("fast");
   for (const char* line : {
            R"({"id":"grazing-cylinder-7","shape":"cylinder","transform":[{"scale":[0.4064418315941571,1.3000539364413144,3.4788676518874198]},{"rotate_x":130.15682864228836},{"rotate_y":-87.7139842557585},{"rotate_z":-69.03808521629041},{"translate":[-5.952944831419852,-8.034232702968746,-3.909656190252817]}],"ray":{"origin":[-3.2724870899003102,-12.618940012191542,-2.6011867311011736],"direction":[-1.5108141112070912,0.8439559291701824,-0.3338602697550363],"t_min":0.0}})",
            R"({"id":"grazing-sphere-448","shape":"sphere","transform":[{"scale":[5.649343044952864,2.0537503299096707,0.291059212603574]},{"rotate_x":-89.53516990683804},{"rotate_y":120.7453359029866},{"rotate_z":85.74151459833053},{"translate":[0.46466604081512486,-2.559443218963322,7.051615546966389]}],"ray":{"origin":[0.33190249497432445,-1.8503688988388922,-9.407959334659171],"direction":[-0.038718870701856506,-0.35622334211411594,2.3298486800992833],"t_min":0.0}})",
            R"({"id":"grazing-cylinder-986","shape":"cylinder","transform":[{"scale":[0.39480861267281275,4.2386509447572225,3.884661166156072]},{"rotate_x":136.87917761278362},{"rotate_y":87.71710249879595},{"rotate_z":97.50435408595024},{"translate":[3.3471671213731966,0.09377508977122417,5.2032010272900955]}],"ray":{"origin":[0.9354234940990946,-1.3789808963593708,3.158872967555514],"direction":[1.3236185346226097,1.585063602398351,0.6340093737891617],"t_min":0.0}})",
        }) {
-    const cases::Case c = cases::parse_case(nlohmann::json::parse(line));
-    CAPTURE(c.id.dump());
-    const auto exact = cases::exact_answer(c);
-    const auto a = accurate(c), f = fast(c);
-    REQUIRE(exact.hit.has_value());
-    REQUIRE(a.has_value());
-    REQUIRE(f.has_value());
-    const double exact_t = exact.hit->rounded.t;
-    CAPTURE(a->t, f->t, exact_t);
-    REQUIRE(ulp_distance(a->t, exact_t) <= ulp_distance(f->t, exact_t));
+    const HitTs t = hit_ts(line);
+    CAPTURE(t.id, t.accurate, t.fast, t.exact);
+    REQUIRE(ulp_distance(t.accurate, t.exact) <= ulp_distance(t.fast, t.exact));
   }
 }
 
@@ -570,26 +579,20 @@ TEST_CASE("Accurate, rays from a sphere's surface: Newton steps from a fast t th
   // sphere. Measured against |s0| alone, refined_hit's basin test took them for a jump out of
   // the root's basin and answered fast, t 4·10¹⁴ to 10¹⁶ ulps off. Three cases of `rayform
   // generate surface --shape sphere --cases 1000 --seed 1`, written out; the exact t is the
-  // reference's. The bound is the scale of the steps' stopping test (a last step below 2^-32
-  // of t): measured, 3, 0 and 17 ulps, where the fast t is off by a factor of 1 to 5.
-  const cases::Evaluator accurate = cases::evaluator("accurate"), fast = cases::evaluator("fast");
+  // reference's. The mode promises no error bound on these rays, so the threshold is not one:
+  // it tells the two outcomes apart. Steps taken leave t 3, 0 and 17 ulps off (measured; about
+  // 2^-48 of t at most), steps refused leave the fast t, off by 0.5 to 5 times t (asserted
+  // above it), and 2^-32 of t, the steps' own stopping scale, lies far between the two.
   for (const char* line : {
            R"({"id":"surface-sphere-0","shape":"sphere","transform":[{"scale":[0.7987848286193748,0.18741919696793544,0.18524789768721597]},{"rotate_x":148.08889724802367},{"rotate_y":-53.67667903814895},{"rotate_z":-172.43127776997827},{"translate":[1.3969429740419326,-8.511499198576665,-0.5849573501953529]}],"ray":{"origin":[1.3979532433963404,-8.377896148230011,-0.8155147925343085],"direction":[0.32140256931792943,-0.12144997724799231,-0.48112543822763915],"t_min":0.0}})",
            R"({"id":"surface-sphere-8","shape":"sphere","transform":[{"scale":[2.7920443578906413,2.0722465582324237,5.830135267377182]},{"rotate_x":4.755437084239304},{"rotate_y":-162.84287501106135},{"rotate_z":-46.905999292854204},{"translate":[-2.10552046385593,-2.6794506440703234,2.283674748428119]}],"ray":{"origin":[-3.402748056860741,-1.7051356763284686,-3.287386541190112],"direction":[1.556237190480267,-1.1278443880951827,4.896995266572436],"t_min":0.0}})",
            R"({"id":"surface-sphere-996","shape":"sphere","transform":[{"scale":[0.9308131685855939,0.1069592971002557,0.6163797021143566]},{"rotate_x":88.24511603529311},{"rotate_y":112.58278719244242},{"rotate_z":55.43057746783276},{"translate":[-3.7663217555018393,-5.363497318617768,-9.149023896568385]}],"ray":{"origin":[-3.218758476219019,-5.485874633234326,-8.74839359905888],"direction":[-0.28378828738562517,0.0001444318038580539,-0.3696967224881983],"t_min":0.0}})",
        }) {
-    const cases::Case c = cases::parse_case(nlohmann::json::parse(line));
-    CAPTURE(c.id.dump());
-    const auto exact = cases::exact_answer(c);
-    const auto a = accurate(c), f = fast(c);
-    REQUIRE(exact.hit.has_value());
-    REQUIRE(a.has_value());
-    REQUIRE(f.has_value());
-    const double exact_t = exact.hit->rounded.t;
-    CAPTURE(a->t, f->t, exact_t);
-    REQUIRE(exact_t < 1e-14);  // the near root, the one the fast kernel rounded
-    REQUIRE(std::abs(a->t - exact_t) <= 0x1p-32 * exact_t);
-    REQUIRE(std::abs(f->t - exact_t) > 0.5 * exact_t);  // so the cases test the steps
+    const HitTs t = hit_ts(line);
+    CAPTURE(t.id, t.accurate, t.fast, t.exact);
+    REQUIRE(t.exact < 1e-14);  // the near root, the one the fast kernel rounded
+    REQUIRE(std::abs(t.fast - t.exact) > 0.5 * t.exact);  // refused steps leave this error
+    REQUIRE(std::abs(t.accurate - t.exact) <= 0x1p-32 * t.exact);
   }
 }
 
