@@ -525,6 +525,35 @@ TEST_CASE("Extreme, a far hit point whose pair cancels to the cone's axis takes 
   }
 }
 
+TEST_CASE("Extreme, an affine sphere whose object point's residual overflows keeps a unit normal", "[extreme]") {
+  // Found by the fuzz target (fuzz/corpus/kernel/sphere-affine-overflowed-residual): a sheared
+  // matrix with entries near 2^792 and a ray whose object direction is near 2^236. The
+  // accurate mode's residual of the fast object point (object_point_pair) takes TwoProds of
+  // the two, whose infinities cancel to a NaN correction; that NaN reached the refined point
+  // and a NaN normal. With a point that is not finite the Newton steps are refused, and the
+  // accurate mode gives the fast answer, as it does for steps that leave the root's basin.
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix.row(0) << 0x1.56e1fc2f8f359p-997, 0x1p+785, 0x1.1717171717171p+792, 0x0.060b0000876f4p-1022;
+  matrix.row(1) << 0x1.1717171717171p+792, 0x1.1717171717171p+792, 0x1.1717171717171p+792, 0x1.1717171717171p+792;
+  matrix.row(2) << 0x1.1717171717171p+792, 0x1.1717171717171p+792, 0x0.0000000000071p-1022, 0x1.171717171p+792;
+  const Transform m = Transform::from_matrix(matrix);
+  REQUIRE(m.kind() == TransformKind::affine);
+  Ray ray{{0x0.0717171717171p-1022, 0, 0}, {0x0.000007fp-1022, 0, -0x1.6p+1021}};
+  ray.t_min = -0x1.e1fc2f803a6ffp-521;
+  REQUIRE_FALSE(range_error(m, ray).has_value());
+  const Instance<Sphere> instance{Sphere{}, m};
+  const std::optional<Hit> fast = intersect(instance, ray);
+  REQUIRE(fast.has_value());
+  // The case itself: the residual's correction is not finite.
+  const Ray object_ray = to_object_space(m, ray);
+  REQUIRE_FALSE(detail::object_point_pair(m, ray, fast->t, object_ray).lo.allFinite());
+  const std::optional<Hit> accurate = intersect_accurate(instance, ray);
+  REQUIRE(accurate.has_value());
+  CHECK(accurate->t == fast->t);
+  CHECK(accurate->normal == fast->normal);
+  CHECK(std::abs(accurate->normal.norm() - 1) <= 4 * unit_roundoff<double>);  // require_right's 4u
+}
+
 TEST_CASE("Extreme, an object direction that overflows is not decided by the balls", "[extreme][reference]") {
   // Found by the fuzz target once it checked every decided answer against the rationals
   // (fuzz/corpus/kernel/overflowed-object-direction): a plane scaled 1.7e-305 in z, a world

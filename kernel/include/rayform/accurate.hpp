@@ -650,9 +650,16 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
     // 1.7·10⁻¹⁶, the point moving by 10⁻¹⁶ of the unit sphere) gave the fast answer, and the
     // surface family's accurate sphere went from a t p99 of 112 ulps to 2·10¹⁶ (docs/report.md).
     // Tested once, after the steps: tested in each step it cost the sphere's affine query
-    // about 0.2 ns (rayform bench, 25.4 against 25.2 ns).
+    // about 0.2 ns (rayform bench, 25.4 against 25.2 ns). A point that is not finite fails it
+    // too (size, NaN-propagating, must be finite): object_point_pair's residual can overflow
+    // (TwoProds of a 2^792 matrix entry by a 2^236 object direction, whose infinities cancel
+    // to NaN), and a NaN lo makes slope_off, so it comes here with a NaN point, where it used
+    // to reach the normal (fuzz/corpus/kernel/sphere-affine-overflowed-residual). Tested here,
+    // on the rare path, not where the pair is formed: there, on every transformed hit, it
+    // took the sphere's affine query from 25.1 to 26.1 ns (rayform bench, interleaved).
     const double speed = v.cwiseAbs().maxCoeff();
-    if (!(std::abs(correction) * speed <= 0x1p-10 * std::max(std::abs(s0) * speed, p.hi.cwiseAbs().maxCoeff()))) {
+    const double size = std::max(p.hi.cwiseAbs().maxCoeff<Eigen::PropagateNaN>(), std::abs(s0) * speed);
+    if (!(std::abs(correction) * speed <= 0x1p-10 * size && size < std::numeric_limits<double>::infinity())) {
       return fast_answer(instance, ray);
     }
   }
