@@ -525,13 +525,15 @@ TEST_CASE("Extreme, a far hit point whose pair cancels to the cone's axis takes 
   }
 }
 
-TEST_CASE("Extreme, an affine sphere whose object point's residual overflows keeps a unit normal", "[extreme]") {
+TEST_CASE("Extreme, an object point whose residual overflows: the accurate mode answers fast", "[extreme]") {
   // Found by the fuzz target (fuzz/corpus/kernel/sphere-affine-overflowed-residual): a sheared
   // matrix with entries near 2^792 and a ray whose object direction is near 2^236. The
   // accurate mode's residual of the fast object point (object_point_pair) takes TwoProds of
-  // the two, whose infinities cancel to a NaN correction; that NaN reached the refined point
-  // and a NaN normal. With a point that is not finite the Newton steps are refused, and the
-  // accurate mode gives the fast answer, as it does for steps that leave the root's basin.
+  // the two, whose infinities cancel to a NaN correction. That NaN reached the sphere's
+  // normal, and the object points of the plane's, the disk's and the box's hits (the fuzz
+  // target's check of a finite object point found those). With a point that is not finite
+  // the Newton steps are refused and the mode gives the fast answer, as it does for steps
+  // that leave the root's basin.
   Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
   matrix.row(0) << 0x1.56e1fc2f8f359p-997, 0x1p+785, 0x1.1717171717171p+792, 0x0.060b0000876f4p-1022;
   matrix.row(1) << 0x1.1717171717171p+792, 0x1.1717171717171p+792, 0x1.1717171717171p+792, 0x1.1717171717171p+792;
@@ -541,17 +543,32 @@ TEST_CASE("Extreme, an affine sphere whose object point's residual overflows kee
   Ray ray{{0x0.0717171717171p-1022, 0, 0}, {0x0.000007fp-1022, 0, -0x1.6p+1021}};
   ray.t_min = -0x1.e1fc2f803a6ffp-521;
   REQUIRE_FALSE(range_error(m, ray).has_value());
-  const Instance<Sphere> instance{Sphere{}, m};
-  const std::optional<Hit> fast = intersect(instance, ray);
-  REQUIRE(fast.has_value());
-  // The case itself: the residual's correction is not finite.
   const Ray object_ray = to_object_space(m, ray);
-  REQUIRE_FALSE(detail::object_point_pair(m, ray, fast->t, object_ray).lo.allFinite());
-  const std::optional<Hit> accurate = intersect_accurate(instance, ray);
-  REQUIRE(accurate.has_value());
-  CHECK(accurate->t == fast->t);
-  CHECK(accurate->normal == fast->normal);
-  CHECK(std::abs(accurate->normal.norm() - 1) <= 4 * unit_roundoff<double>);  // require_right's 4u
+  int refused = 0;
+  for (const cases::AnyShape& shape : shapes()) {
+    CAPTURE(cases::shape_name(shape));
+    std::visit(
+        [&](const auto& s) {
+          const Instance instance{s, m};
+          const std::optional<Hit> fast = intersect(instance, ray), accurate = intersect_accurate(instance, ray);
+          REQUIRE(fast.has_value() == accurate.has_value());
+          if (!fast) return;
+          CHECK(std::isfinite(accurate->t));
+          CHECK(std::abs(accurate->normal.norm() - 1) <= 4 * unit_roundoff<double>);  // require_right's 4u
+          CHECK(accurate->object_point.allFinite());
+          // The case itself, where it overflows: the fast answer, bit for bit.
+          if (!detail::object_point_pair(m, ray, fast->t, object_ray).lo.allFinite()) {
+            ++refused;
+            CHECK(accurate->t == fast->t);
+            CHECK(accurate->normal == fast->normal);
+            CHECK(accurate->object_point == fast->object_point);
+          }
+        },
+        shape);
+  }
+  // Measured: every shape that hits here (the cone misses). Fewer, and the case no longer
+  // tests the refusal for some of them.
+  CHECK(refused == 6);
 }
 
 TEST_CASE("Extreme, an object direction that overflows is not decided by the balls", "[extreme][reference]") {

@@ -654,7 +654,8 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
     // too (size, NaN-propagating, must be finite): object_point_pair's residual can overflow
     // (TwoProds of a 2^792 matrix entry by a 2^236 object direction, whose infinities cancel
     // to NaN), and a NaN lo makes slope_off, so it comes here with a NaN point, where it used
-    // to reach the normal (fuzz/corpus/kernel/sphere-affine-overflowed-residual). Tested here,
+    // to reach the normal (fuzz/corpus/kernel/sphere-affine-overflowed-residual; a face, whose
+    // slope cannot be off, is refused before, in face_hit_in_world). Tested here,
     // on the rare path, not where the pair is formed: there, on every transformed hit, it
     // took the sphere's affine query from 25.1 to 26.1 ns (rayform bench, interleaved).
     const double speed = v.cwiseAbs().maxCoeff();
@@ -755,8 +756,9 @@ template <class Shape>
   const Ray local{origin.hi, v, ray.t_min - shift.hi, ray.t_max - shift.hi};
   const std::optional<PartHit> found = part_hit(instance.shape, local);
   if (!found) return std::nullopt;
-  return refined_hit<false>(instance, ray, *found, renormalised(add_scaled(origin, found->hit.t, r.direction)),
-                            r.direction, shift);
+  const Vector3Pair p = renormalised(add_scaled(origin, found->hit.t, r.direction));
+  if (!p.hi.allFinite()) return fast_answer(instance, ray);  // as face_hit_in_world's, for every part
+  return refined_hit<false>(instance, ray, *found, p, r.direction, shift);
 }
 
 /// The object point A⁻¹·((o − c) + t·d) of the world ray's point at t, as pairs. Identity and
@@ -1218,8 +1220,13 @@ template <class Shape, class Faces>
     }
   }();
   if (!crossing) {
-    return refined_hit<true>(instance, ray, found, object_point_pair(m, ray, found.hit.t, r),
-                             {r.direction, Eigen::Vector3d::Zero()}, {0, 0});
+    // A face's residual is linear, so its step has no slope to be off (slope_off) and a NaN
+    // point, from a residual in object_point_pair that overflowed, would take the step as zero
+    // and reach the object point (fuzz/corpus/kernel/sphere-affine-overflowed-residual): the
+    // fast answer instead. Tested here, on the faces' rare path, not in refined_hit.
+    const Vector3Pair p = object_point_pair(m, ray, found.hit.t, r);
+    if (!p.lo.allFinite()) return fast_answer(instance, ray);
+    return refined_hit<true>(instance, ray, found, p, {r.direction, Eigen::Vector3d::Zero()}, {0, 0});
   }
   if (!in_interval(ray, crossing->t)) return fast_answer(instance, ray);
   Eigen::Vector3d object_point = at(r, crossing->t);
