@@ -40,10 +40,10 @@ inline void check_hit(const char* shape, const std::optional<Hit>& hit, const Ra
   if (!(hit->t > ray.t_min && hit->t < ray.t_max)) fail(shape, "t outside (t_min, t_max)", ray);
   // A unit vector rounded: |‖n‖ − 1| within a few u.
   if (!(std::abs(hit->normal.norm() - 1) <= 8 * unit_roundoff<double>)) fail(shape, "the normal is not unit", ray);
-  // Inside the range every object-space component is at most 2^240 and t·v at most 2^720 (a
-  // plane crossing from 2^240 along a direction of 2^-240), so the object point is finite.
-  // (The world point may overflow: a world direction near the largest double times a large t.)
-  if (!hit->object_point.allFinite()) fail(shape, "the object point is not finite", ray);
+  // The object point may overflow to ±∞ (a plane crossed at t = 2^982 along an object
+  // direction whose other component is 2^105: the exact point is beyond the doubles), but a
+  // finite t on a finite ray gives no NaN: a NaN is an ∞ − ∞ inside the computation.
+  if (hit->object_point.hasNaN()) fail(shape, "the object point is NaN", ray);
 }
 
 /// Every mode on one instance and ray: for the fast and accurate modes inside their range

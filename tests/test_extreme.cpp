@@ -525,26 +525,32 @@ TEST_CASE("Extreme, a far hit point whose pair cancels to the cone's axis takes 
   }
 }
 
-TEST_CASE("Extreme, an object point whose residual overflows: the accurate mode answers fast", "[extreme]") {
-  // Found by the fuzz target (fuzz/corpus/kernel/sphere-affine-overflowed-residual): a sheared
-  // matrix with entries near 2^792 and a ray whose object direction is near 2^236. The
-  // accurate mode's residual of the fast object point (object_point_pair) takes TwoProds of
-  // the two, whose infinities cancel to a NaN correction. That NaN reached the sphere's
-  // normal, and the object points of the plane's, the disk's and the box's hits (the fuzz
-  // target's check of a finite object point found those). With a point that is not finite
-  // the Newton steps are refused and the mode gives the fast answer, as it does for steps
-  // that leave the root's basin.
+namespace {
+
+/// The fuzz target's find (fuzz/corpus/kernel/sphere-affine-overflowed-residual): a sheared
+/// matrix with entries near 2^792 and a ray whose object direction is near 2^236, so that
+/// the accurate mode's residuals against M (TwoProds of the two) overflow and their
+/// infinities cancel to NaN.
+struct OverflowedResidual {
+  Transform m;
+  Ray ray;
+};
+OverflowedResidual overflowed_residual() {
   Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
   matrix.row(0) << 0x1.56e1fc2f8f359p-997, 0x1p+785, 0x1.1717171717171p+792, 0x0.060b0000876f4p-1022;
   matrix.row(1) << 0x1.1717171717171p+792, 0x1.1717171717171p+792, 0x1.1717171717171p+792, 0x1.1717171717171p+792;
   matrix.row(2) << 0x1.1717171717171p+792, 0x1.1717171717171p+792, 0x0.0000000000071p-1022, 0x1.171717171p+792;
-  const Transform m = Transform::from_matrix(matrix);
-  REQUIRE(m.kind() == TransformKind::affine);
   Ray ray{{0x0.0717171717171p-1022, 0, 0}, {0x0.000007fp-1022, 0, -0x1.6p+1021}};
   ray.t_min = -0x1.e1fc2f803a6ffp-521;
-  REQUIRE_FALSE(range_error(m, ray).has_value());
-  const Ray object_ray = to_object_space(m, ray);
-  int refused = 0;
+  return {Transform::from_matrix(matrix), ray};
+}
+
+/// For every shape the ray hits: the accurate mode's answer is the fast one, bit for bit,
+/// where `overflowed(fast_t)` says the case overflows, and a finite, unit one wherever it
+/// hits; it hits where fast does. Returns how many hits overflowed.
+template <class Overflowed>
+int require_fast_where_overflowed(const Transform& m, const Ray& ray, Overflowed overflowed) {
+  int count = 0;
   for (const cases::AnyShape& shape : shapes()) {
     CAPTURE(cases::shape_name(shape));
     std::visit(
@@ -556,9 +562,8 @@ TEST_CASE("Extreme, an object point whose residual overflows: the accurate mode 
           CHECK(std::isfinite(accurate->t));
           CHECK(std::abs(accurate->normal.norm() - 1) <= 4 * unit_roundoff<double>);  // require_right's 4u
           CHECK(accurate->object_point.allFinite());
-          // The case itself, where it overflows: the fast answer, bit for bit.
-          if (!detail::object_point_pair(m, ray, fast->t, object_ray).lo.allFinite()) {
-            ++refused;
+          if (overflowed(fast->t)) {
+            ++count;
             CHECK(accurate->t == fast->t);
             CHECK(accurate->normal == fast->normal);
             CHECK(accurate->object_point == fast->object_point);
@@ -566,9 +571,45 @@ TEST_CASE("Extreme, an object point whose residual overflows: the accurate mode 
         },
         shape);
   }
+  return count;
+}
+
+}  // namespace
+
+TEST_CASE("Extreme, an object point whose residual overflows: the accurate mode answers fast", "[extreme]") {
+  // object_point_pair's NaN correction reached the sphere's normal and the object points of
+  // the plane's, the disk's and the box's hits (the fuzz target's check of a finite object
+  // point found those). With a point that is not finite the Newton steps are refused and the
+  // mode gives the fast answer, as it does for steps that leave the root's basin.
+  const auto [m, ray] = overflowed_residual();
+  REQUIRE(m.kind() == TransformKind::affine);
+  REQUIRE_FALSE(range_error(m, ray).has_value());
+  const Ray object_ray = to_object_space(m, ray);
+  const int overflowed = require_fast_where_overflowed(m, ray, [&](double t) {
+    return !detail::object_point_pair(m, ray, t, object_ray).lo.allFinite();  // the case itself
+  });
   // Measured: every shape that hits here (the cone misses). Fewer, and the case no longer
   // tests the refusal for some of them.
-  CHECK(refused == 6);
+  CHECK(overflowed == 6);
+}
+
+TEST_CASE("Extreme, an object ray whose residual overflows on the far path: the accurate mode answers fast",
+          "[extreme]") {
+  // The same matrix and direction from an origin moved back along the line until the object
+  // origin is about 10⁴ out, past k_recentring_distance: the far path's object ray as pairs
+  // (object_ray_pair) overflows the same way, and the NaN ray it decided on missed every
+  // shape the fast kernel hits. It now gives the fast answer.
+  auto [m, ray] = overflowed_residual();
+  const Ray near = to_object_space(m, ray);
+  const Eigen::Vector3d object_origin = near.origin - 1e4 * near.direction.normalized();
+  ray.origin = (m.world_from_object() * object_origin.homogeneous()).head<3>();
+  ray.t_min = -std::numeric_limits<double>::infinity();
+  REQUIRE_FALSE(range_error(m, ray).has_value());
+  REQUIRE(to_object_space(m, ray).origin.norm() > k_recentring_distance);
+  const ObjectRayPair pair = object_ray_pair(m, ray);
+  REQUIRE_FALSE((pair.origin.hi.allFinite() && pair.direction.hi.allFinite()));  // the case itself
+  const int overflowed = require_fast_where_overflowed(m, ray, [](double) { return true; });
+  CHECK(overflowed == 4);  // measured: the sphere, the plane, the box and the cylinder; the others miss
 }
 
 TEST_CASE("Extreme, an object direction that overflows is not decided by the balls", "[extreme][reference]") {

@@ -741,6 +741,10 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
 template <class Shape>
 [[gnu::noinline]] std::optional<Hit> intersect_accurate_far(const Instance<Shape>& instance, const Ray& ray) {
   const ObjectRayPair r = object_ray_pair(instance.world_from_object, ray);
+  // A pair that is not finite (solve_refined's residual overflowed, as object_point_pair's
+  // does under entries near 2^792 against an object direction near 2^236) would decide a NaN
+  // ray, a miss where the fast kernel hits: the fast answer instead.
+  if (!(r.origin.hi.allFinite() && r.direction.hi.allFinite())) return fast_answer(instance, ray);
   const Eigen::Vector3d& v = r.direction.hi;
   const double squared_length = v.dot(v), length = v.norm();
   Vector3Pair origin = r.origin;
@@ -756,9 +760,8 @@ template <class Shape>
   const Ray local{origin.hi, v, ray.t_min - shift.hi, ray.t_max - shift.hi};
   const std::optional<PartHit> found = part_hit(instance.shape, local);
   if (!found) return std::nullopt;
-  const Vector3Pair p = renormalised(add_scaled(origin, found->hit.t, r.direction));
-  if (!p.hi.allFinite()) return fast_answer(instance, ray);  // as face_hit_in_world's, for every part
-  return refined_hit<false>(instance, ray, *found, p, r.direction, shift);
+  return refined_hit<false>(instance, ray, *found, renormalised(add_scaled(origin, found->hit.t, r.direction)),
+                            r.direction, shift);
 }
 
 /// The object point A⁻¹·((o − c) + t·d) of the world ray's point at t, as pairs. Identity and
