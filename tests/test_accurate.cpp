@@ -172,6 +172,25 @@ TEST_CASE("Accurate, faces and caps under linear transforms: t from the face's w
   }
 }
 
+TEST_CASE("Accurate, a face crossed at a grazing world angle: n·d rounded from its pair", "[accurate][reference]") {
+  // A case of the flat family (fuzz_suites found it: `rayform generate flat --shape plane
+  // --cases 3 --seed 13596650593`, the third): the plane squashed to 2.6·10⁻⁴ in z, so that
+  // the world direction lies within cos θ ≈ 10⁻⁹ of the world plane. D = n·d cancels from terms
+  // of about 7 to 2.5·10⁻⁸, and its pair's lo part, the terms' roundings, is 2^-25 of its hi
+  // part. world_face_crossing divided its step by D_hi alone and gave t 3 ulps off; with D
+  // rounded from the pair it is correctly rounded, as the test above asks of every face hit.
+  const cases::Case c = cases::parse_case(nlohmann::json::parse(
+      R"({"id":"flat-plane-2","shape":"plane","transform":[{"scale":[1.0,1.0,0.0002551705342367561]},{"rotate_x":-67.41185446177239},{"rotate_y":-140.25653681056872},{"rotate_z":147.49508972520897},{"translate":[5.822270113595703,-4.791002520473956,-9.106438391174857]}],"ray":{"origin":[-1.3320069010805984,-8.560701845036125,9.51815988050574],"direction":[8.248071829441743,4.925147596494537,-23.257599451309364],"t_min":0.0}})"));
+  REQUIRE(c.transform.kind() == TransformKind::affine);
+  // The case itself: the ray is within 10⁻⁸ of parallel to the world plane.
+  const Eigen::Matrix3d a = c.transform.world_from_object().topLeftCorner<3, 3>();
+  const Eigen::Vector3d n = a.col(0).cross(a.col(1));
+  REQUIRE(std::abs(n.dot(c.ray.direction)) < 1e-8 * n.norm() * c.ray.direction.norm());
+  const auto [hit, exact_t] = require_faithful(cases::evaluator("accurate"), c);
+  REQUIRE(hit.has_value());
+  CHECK(hit->t == exact_t);
+}
+
 namespace {
 
 /// Whether two answers are the same bit for bit (a miss equals a miss).

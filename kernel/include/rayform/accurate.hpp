@@ -964,11 +964,12 @@ FacePlanes<Shape> face_planes(const Transform& m) {
 ///   exact);
 /// - from t₀, the fast kernel's t, the remainder N_hi − t₀·D_hi by one FMA (exact when t₀ is
 ///   the nearest double to N_hi/D_hi, else rounded, by u of (t* − t₀)·D), and
-///   t = t₀ + ((remainder + N_lo) − t₀·D_lo)·(1/D_hi): the correction's own error is about u
-///   of its size, 2^-82 of t while it stays within 2^-30·|t₀|. Reusing t₀ saves the division
-///   for it (rayform bench: see docs/performance.md). Should the correction exceed that (a fast
-///   t that lost digits, as for a 10⁻³ object 10⁶ from the world origin), t₀ = (N_hi + N_lo)/D_hi
-///   instead.
+///   t = t₀ + ((remainder + N_lo) − t₀·D_lo)·(1/D), D = fl(D_hi + D_lo): the correction's own
+///   error is about 2u of its size, 2^-82 of t while it stays within 2^-30·|t₀|. (Divided by
+///   D_hi, it also carried D_lo/D_hi, which is u/cos θ where n·d cancels: 2^-25 for a ray at
+///   cos θ ≈ 10⁻⁹ to the face.) Reusing t₀ saves the division for it (rayform bench: see
+///   docs/performance.md). Should the correction exceed that (a fast t that lost digits, as
+///   for a 10⁻³ object 10⁶ from the world origin), t₀ = (N_hi + N_lo)/D instead.
 /// An error δn in n moves t by δn·(c + side·height·a_axis − p)/D (p the hit point): the
 /// point's distance from the face's centre, not the ray's length, over |d|·cos θ. So t's
 /// relative error is about u²/cos θ, whatever κ(A) and however far the origin: faithful, and
@@ -1008,15 +1009,20 @@ RAYFORM_INLINE std::optional<WorldFaceCrossing> world_face_crossing(const FacePl
   const auto in_range = [](double x) RAYFORM_INLINE_LAMBDA {
     return std::abs(x) >= 0x1p-900 && std::abs(x) <= 0x1p900;
   };
-  if (!in_range(numerator.hi + numerator.lo) || !in_range(denominator.hi)) return std::nullopt;
-  const double reciprocal = 1 / denominator.hi;
+  // D rounded from its pair, not D_hi: where n·d cancels (a ray at cos θ ≈ 10⁻⁹ to the face)
+  // D_lo holds the terms' roundings, about u·|n|·|d|, up to 2^-25 of D_hi, and a step divided
+  // by D_hi alone (or a t₀ = N/D_hi) took that relative error into t: 3 ulps on a flat
+  // family's plane (fuzz/corpus/suites/flat-plane-grazing-denominator).
+  const double d = denominator.hi + denominator.lo;
+  if (!in_range(numerator.hi + numerator.lo) || !in_range(d)) return std::nullopt;
+  const double reciprocal = 1 / d;
   const auto correction = [&](double start) RAYFORM_INLINE_LAMBDA {
     const double remainder = std::fma(-start, denominator.hi, numerator.hi);
     return ((remainder + numerator.lo) - start * denominator.lo) * reciprocal;
   };
   double step = correction(t0);
   if (!(std::abs(step) <= 0x1p-30 * std::abs(t0))) {
-    t0 = (numerator.hi + numerator.lo) / denominator.hi;
+    t0 = (numerator.hi + numerator.lo) / d;
     step = correction(t0);
   }
   WorldFaceCrossing crossing;
