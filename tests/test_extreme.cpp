@@ -612,6 +612,33 @@ TEST_CASE("Extreme, an object ray whose residual overflows on the far path: the 
   CHECK(overflowed == 4);  // measured: the sphere, the plane, the box and the cylinder; the others miss
 }
 
+TEST_CASE("Extreme, a plane crossed beyond the doubles: the accurate object point overflows as fast's, not to NaN",
+          "[extreme]") {
+  // Found by the fuzz target (fuzz/corpus/kernel/plane-far-overflowed-point): a plane with a
+  // shear of 2^-991 (rigid to within rounding), an origin 1.5·2^141 below it and a direction
+  // of 2^141 in x and y that climbs 4·10⁻³¹² in z, so t = 2^990 and the object point's x and y
+  // are beyond the largest double. The origin is far, so the accurate mode takes its far
+  // path, whose hit point as a pair had hi −∞ and lo NaN; the NaN reached the object point.
+  // Now the mode gives the fast answer, whose point overflows to −∞ (a correct rounding of
+  // an exact point beyond the doubles).
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix(2, 0) = 0x1p-991;
+  matrix(2, 3) = 0x0.0b7b7b7b7b7b7p-1022;
+  const Transform m = Transform::from_matrix(matrix);
+  Ray ray{{0, 0x0.06c000000c5p-1022, -0x1.8p+141}, {-0x1.8c8c8c8c8c8c8p+141, -0x1.8c8c8c8c8c8c8p+141, 0x0.000c8c8c8c8c8p-1022}};
+  ray.t_min = 0x0.000000000c802p-1022;
+  REQUIRE_FALSE(range_error(m, ray).has_value());
+  REQUIRE(to_object_space(m, ray).origin.norm() > k_recentring_distance);  // the far path
+  const Instance<Plane> instance{Plane{}, m};
+  const std::optional<Hit> fast = intersect(instance, ray), accurate = intersect_accurate(instance, ray);
+  REQUIRE(fast.has_value());
+  REQUIRE(accurate.has_value());
+  REQUIRE(std::isinf(fast->object_point.x()));  // the case itself: the point overflows
+  CHECK_FALSE(accurate->object_point.hasNaN());
+  CHECK(accurate->t == fast->t);
+  CHECK(accurate->object_point == fast->object_point);
+}
+
 TEST_CASE("Extreme, an object direction that overflows is not decided by the balls", "[extreme][reference]") {
   // Found by the fuzz target once it checked every decided answer against the rationals
   // (fuzz/corpus/kernel/overflowed-object-direction): a plane scaled 1.7e-305 in z, a world

@@ -760,8 +760,12 @@ template <class Shape>
   const Ray local{origin.hi, v, ray.t_min - shift.hi, ray.t_max - shift.hi};
   const std::optional<PartHit> found = part_hit(instance.shape, local);
   if (!found) return std::nullopt;
-  return refined_hit<false>(instance, ray, *found, renormalised(add_scaled(origin, found->hit.t, r.direction)),
-                            r.direction, shift);
+  // A point beyond the doubles (a plane crossed at t = 2^990 along an object direction of
+  // 2^141: hi ±∞, lo NaN) would reach the object point as NaN, where fast's overflows to ±∞
+  // (fuzz/corpus/kernel/plane-far-overflowed-point): the fast answer.
+  const Vector3Pair p = renormalised(add_scaled(origin, found->hit.t, r.direction));
+  if (!p.hi.allFinite()) return fast_answer(instance, ray);
+  return refined_hit<false>(instance, ray, *found, p, r.direction, shift);
 }
 
 /// The object point A⁻¹·((o − c) + t·d) of the world ray's point at t, as pairs. Identity and
