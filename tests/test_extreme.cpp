@@ -578,8 +578,8 @@ int require_fast_where_overflowed(const Transform& m, const Ray& ray, Overflowed
 
 TEST_CASE("Extreme, an object point whose residual overflows: the accurate mode answers fast", "[extreme]") {
   // object_point_pair's NaN correction reached the sphere's normal and the object points of
-  // the plane's, the disk's and the box's hits (the fuzz target's check of a finite object
-  // point found those). With a point that is not finite the Newton steps are refused and the
+  // the plane's, the disk's and the box's hits (the fuzz target's check that an object point
+  // is not NaN found those). With a point that is not finite the Newton steps are refused and the
   // mode gives the fast answer, as it does for steps that leave the root's basin.
   const auto [m, ray] = overflowed_residual();
   REQUIRE(m.kind() == TransformKind::affine);
