@@ -581,7 +581,10 @@ TEST_CASE("Extreme, an object point whose residual overflows: the accurate mode 
   // the plane's, the disk's and the box's hits (the fuzz target's check that an object point
   // is not NaN found those). With a point that is not finite the Newton steps are refused and the
   // mode gives the fast answer, as it does for steps that leave the root's basin.
-  const auto [m, ray] = overflowed_residual();
+  // Named, not a structured binding: C++17 lambdas cannot capture one (Clang refuses).
+  const OverflowedResidual found = overflowed_residual();
+  const Transform& m = found.m;
+  const Ray& ray = found.ray;
   REQUIRE(m.kind() == TransformKind::affine);
   REQUIRE_FALSE(range_error(m, ray).has_value());
   const Ray object_ray = to_object_space(m, ray);
@@ -599,7 +602,9 @@ TEST_CASE("Extreme, an object ray whose residual overflows on the far path: the 
   // origin is about 10⁴ out, past k_recentring_distance: the far path's object ray as pairs
   // (object_ray_pair) overflows the same way, and the NaN ray it decided on missed every
   // shape the fast kernel hits. It now gives the fast answer.
-  auto [m, ray] = overflowed_residual();
+  OverflowedResidual found = overflowed_residual();
+  const Transform& m = found.m;
+  Ray& ray = found.ray;
   const Ray near = to_object_space(m, ray);
   const Eigen::Vector3d object_origin = near.origin - 1e4 * near.direction.normalized();
   ray.origin = (m.world_from_object() * object_origin.homogeneous()).head<3>();
