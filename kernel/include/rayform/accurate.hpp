@@ -654,8 +654,11 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
     // too (size, NaN-propagating, must be finite): object_point_pair's residual can overflow
     // (TwoProds of a 2^792 matrix entry by a 2^236 object direction, whose infinities cancel
     // to NaN), and a NaN lo makes slope_off, so it comes here with a NaN point, where it used
-    // to reach the normal (fuzz/corpus/kernel/sphere-affine-overflowed-residual; a face, whose
-    // slope cannot be off, is refused before, in face_hit_in_world). Tested here,
+    // to reach the normal (fuzz/corpus/kernel/sphere-affine-overflowed-residual). A mesh's
+    // triangle comes here too, though its gradient is constant: its linear part is q·lo with
+    // q = 0 at run time, and 0·NaN is NaN (test_extreme's case counts the mesh). A face, whose
+    // part_gradient_linear is the constant zero, is refused before, in face_hit_in_world.
+    // Tested here,
     // on the rare path, not where the pair is formed: there, on every transformed hit, it
     // took the sphere's affine query from 25.1 to 26.1 ns (rayform bench, interleaved).
     const double speed = v.cwiseAbs().maxCoeff();
