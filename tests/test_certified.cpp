@@ -557,8 +557,9 @@ TEST_CASE("Certified, the plane's and the disk's identity and translation path: 
     }
     // Coverage: most cases decided here, both outcomes, hits under translation; and some left
     // to the static filter (a bound that decided everything would be suspect on these rays).
-    // Measured: 10 408 of 12 000 plane and 9716 of 12 000 disk rays decided, 6724 and 2729 hits,
-    // 3358 and 1420 of them translated.
+    // Measured: 10 269 of 12 000 plane and 9577 of 12 000 disk rays decided, 6672 and 2710 hits,
+    // 3306 and 1401 of them translated (10 408, 9716, 6724, 2729, 3358 and 1420 before the one
+    // radius of certified_axis_crossing, 3u·|t̃| rather than place()'s 2u·|t̃| under translation).
     CAPTURE(disk, cases, decided, hits, misses, translated_hits);
     CHECK(decided > cases / 2);
     CHECK(decided < cases);
@@ -566,6 +567,52 @@ TEST_CASE("Certified, the plane's and the disk's identity and translation path: 
     CHECK(misses > 1000);
     CHECK(translated_hits > 500);
   }
+}
+
+TEST_CASE("Certified, the disk's identity and translation path: rims reached from the axis", "[certified][reference]") {
+  // Rims reached from the axis: origins on the disk's axis (the origin term u·max|õ_i|
+  // is then zero) at heights from 2^-4 to 2^30, rays aimed within 64 ulps of the rim, so that
+  // what decides is t̃'s error carried along v into the point and the squares' roundings. Every
+  // decision must be the reference's and every enclosure hold (check_decided_answer). Checked
+  // by breaking the code: with the rim margin zeroed, decisions here go wrong. The t term alone
+  // guards a worst case of aligned roundings that random rays do not reach: with it left out,
+  // no decision here went wrong (it decided 7582 rays instead of 7084).
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> rim_ulps(-64, 64);
+  long cases = 0, decided = 0, hits = 0, misses = 0;
+  for (int i = 0; i < 8000; ++i) {
+    const bool translated = i % 2 == 1;
+    // Translations by small integers, so that the object origin o − c stays on the axis exactly.
+    const Eigen::Vector3d centre = translated ? Eigen::Vector3d(std::round(8 * unit(rng)), std::round(8 * unit(rng)),
+                                                                std::round(8 * unit(rng)))
+                                              : Eigen::Vector3d::Zero();
+    const Transform m = translated ? Transform::translate(centre) : Transform();
+    const double angle = 3.141592653589793 * unit(rng);
+    const double radius = 1 + rim_ulps(rng) * 0x1p-53;
+    const double height = (unit(rng) < 0 ? -1 : 1) * std::exp2(-4 + 34 * (unit(rng) + 1) / 2);
+    const Eigen::Vector3d origin = centre + Eigen::Vector3d(0, 0, height);
+    const Eigen::Vector3d target = centre + Eigen::Vector3d(radius * std::cos(angle), radius * std::sin(angle), 0);
+    // Scaled, so that t̃ = fl(−õ_z/v_z) rounds (t = 1 exactly would carry no error into the point).
+    const Ray ray{origin, (target - origin) * (1.75 + unit(rng))};
+    const cases::Case c{nlohmann::json(i), cases::AnyShape(Disk{}), m, ray};
+    CAPTURE(i, centre.transpose(), ray.origin.transpose(), ray.direction.transpose());
+    ++cases;
+    CertifiedAnswer a;
+    if (!detail::certified_axis_crossing<true>(m, ray, a)) continue;
+    ++decided;
+    if (check_decided_answer<Disk>(c, a)) {
+      ++hits;
+    } else {
+      ++misses;
+    }
+  }
+  // Coverage: both outcomes decided, and many left undecided (the rays are within the bound's
+  // reach of the rim by construction). Measured: 7084 of 8000 decided, 3600 hits.
+  CAPTURE(cases, decided, hits, misses);
+  CHECK(hits > 1000);
+  CHECK(misses > 1000);
+  CHECK(decided < cases);
 }
 
 TEST_CASE("Certified, the box under identity and translation: the filter's own radius, right decisions",

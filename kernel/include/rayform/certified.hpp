@@ -300,48 +300,65 @@ template <class Shape>
 /// `safety` (static_filter.hpp):
 /// - t: the exact t* = N/v_z with N = c_z − o_z, and õ_z = −N_hi, N_hi = fl(N), so the kernel's
 ///   t̃ = fl(N_hi/v_z) is within u·|N_hi/v_z| (or 2^-1075) of N_hi/v_z, and |N − N_hi| ≤
-///   u·|N_hi|: |t̃ − t*| ≤ E = safety·(2u·|t̃| + tiny) (the static filter's E under the
-///   identity, twice what it needs there; under translation narrower than the filter's). Then t*
-///   against (t_min, t_max) as `place` decides. v_z = 0 is the kernel's miss (parallel, or in
-///   the plane), as in the static filter.
+///   u·|N_hi|: |t̃ − t*| ≤ E = safety·(2u·|t̃| + tiny); under the identity N = −õ_z exactly,
+///   so E = u·|t̃|·(1 + 2u) + 2^-1075. One radius, R = k·u·(1 + 2^-40)·|t̃| + 2^-1038 with k = 2
+///   (identity) or 3 (translation), serves both the placement and the enclosure: computed (one
+///   product, one sum, each rounding by at most u), R·(1 − u) ≥ E + u·|t̃| + 2^-1075 with room,
+///   so fl(t̃ − R) ≤ t̃ − E and fl(t̃ + R) ≥ t̃ + E (enclosure()'s argument). Then lo = fl(t̃ − R) >
+///   t_min and hi = fl(t̃ + R) < t_max place t* inside, hi ≤ t_min or lo ≥ t_max outside (rounding
+///   is monotone, and t_min, t_max are doubles), and [lo, hi] is the enclosure: as wide as
+///   enclosure(t̃, E) under translation, narrower under the identity, for a product and a few
+///   roundings fewer than place() and enclosure() take (measured below). Placement is a little
+///   less decisive under translation (3u·|t̃| where place() had 2u·|t̃|: test_certified's rays
+///   within 4 ulps of t_min or t_max, 1–2% fewer decided). A t̃ that is ∞ or NaN makes lo or hi
+///   NaN: undecided. v_z = 0 is the kernel's miss (parallel, or in the plane), as in the static
+///   filter.
 /// - the disk's rim: the kernel's point p̃_i = fl(õ_i + t̃·v_i) (one rounding or two) is within
 ///   E_i = safety·(r_i + E·|v_i| + u·(|t̃·v_i| + |p̃_i|) + tiny) of p*_i = o*_i + t*·v_i, r_i the
 ///   origin's bound above; so p̃_x² + p̃_y² − 1 (computed) is within Σ(2|p̃_i| + E_i)·E_i +
 ///   3u·(p̃_x² + p̃_y² + 1) + tiny of p*_x² + p*_y² − 1 (the squares', the sum's and the
 ///   difference's roundings), and the exact point is inside the closed disk when the computed
-///   value is below minus that, outside when above.
+///   value is below minus that, outside when above. Both safety factors (the bound's and the
+///   rim margin's own evaluation) are folded into each term's constant as s₂ = 1 + 2^-43 ≥
+///   safety², which leaves two multiplications out of the chain.
+/// `rayform bench --primitive P --seconds 1`, two rounds interleaved with the build before
+/// (certified ns; fast 2.5–2.9 for the plane, 3.5–4.2 for the disk): one radius, plane identity
+/// 4.2 → 3.9, translation 4.9–5.2 → 4.6–4.9, disk identity 7.8 → 7.3, translation 9.5 → 8.8;
+/// then the folded safety factors, disk identity 7.3 → 6.7, translation 8.8 → 8.3.
 /// NaN, ∞, and a t̃ or rim too close to call go on to the static filter: false.
 template <bool Disk>
 RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, CertifiedAnswer& answer) {
-  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  constexpr double u = k_filter_u;
   const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
   const Eigen::Vector3d& v = r.direction;
   if (v.z() == 0) return true;  // a miss
   const double t = plane_crossing(r, 0.0);
-  const double e = safety * (2 * u * std::abs(t) + tiny);
-  const Placement placement = place(t, e, r);
-  if (placement == Placement::outside) return true;
-  if (placement != Placement::inside || !std::isfinite(t)) return false;
+  const bool identity = m.kind() == TransformKind::identity;
+  const double magnitude = std::abs(t);
+  const double radius = (identity ? 2 * u * (1 + 0x1p-40) : 3 * u * (1 + 0x1p-40)) * magnitude + 0x1p-1038;
+  const double lo = t - radius, hi = t + radius;
+  if (!(lo > r.t_min && hi < r.t_max)) return hi <= r.t_min || lo >= r.t_max;
   const Eigen::Vector3d p = point_on_plane(r, t, 0.0);
   if constexpr (Disk) {
     // E_i ≤ E for both i, from the ray's magnitudes (a ≥ |õ_i|, b ≥ |v_i|, which do not wait
     // for t): |p̃_i| ≤ (|õ_i| + |t̃·v_i|)·(1 + 2u), so E_i ≤ (r + u)·a + (E + 2u·|t̃|)·b + tiny up
-    // to (1 + 3u) factors, r = u or 0. Per component, with |p̃_i| itself, the bound cost 3.8 of
-    // an 11 ns query in a scratch loop.
+    // to (1 + 3u) factors, r = u or 0, and E + 2u·|t̃| ≤ 4u·(1 + 2^-46)·|t̃| + 2^-1039 under
+    // both kinds, at most 4u·(1 + 2^-42)·|t̃| + 2^-1038 times s₂. Per component, with |p̃_i| itself, the bound cost 3.8 of an 11 ns query in a
+    // scratch loop.
     const double a = std::max(std::abs(r.origin.x()), std::abs(r.origin.y()));
     const double b = std::max(std::abs(v.x()), std::abs(v.y()));
-    const double origin = m.kind() == TransformKind::identity ? u : 2 * u;
-    const double bound = safety * (origin * a + (e + 2 * u * std::abs(t)) * b + tiny);
+    constexpr double s2 = 1 + 0x1p-43;  // ≥ safety², folded into each term's constant
+    const double origin = identity ? u * s2 : 2 * u * s2;
+    const double bound = origin * a + (4 * u * (1 + 0x1p-42) * magnitude + 0x1p-1038) * b + 0x1p-1039;
     const double squares = p.x() * p.x() + p.y() * p.y();
     const double side = squares - 1;
     const double e_side =
-        safety * (2 * bound * (std::abs(p.x()) + std::abs(p.y()) + bound) + 3 * u * (squares + 1) + tiny);
+        2 * bound * (std::abs(p.x()) + std::abs(p.y()) + bound) + (3 * u * s2 * squares + (3 * u * s2 + 0x1p-1039));
     if (side > e_side) return true;  // outside the rim: a miss
     if (!(side < -e_side)) return false;
   }
-  const Enclosure enclosed = enclosure(t, e);
-  answer.t_lo = enclosed.lo;
-  answer.t_hi = enclosed.hi;
+  answer.t_lo = lo;
+  answer.t_hi = hi;
   answer.hit = Hit{t, at(ray, t), Eigen::Vector3d::UnitZ(), p};
   return true;
 }
