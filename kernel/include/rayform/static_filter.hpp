@@ -308,8 +308,11 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
 /// |ṽ_i| > 2r_v, u·|ñ|/(|ṽ_i| − r_v) = u·|q|·|ṽ_i|/(|ṽ_i| − r_v) ≤ 2u·|q|, while 1/(|ṽ_i| − r_v)
 /// ≤ 2/|ṽ_i| ≤ R = 2·reciprocal_bound(ṽ_i). With |q| ≤ (1 + u)·|t̃| + 2^-1075 and R·r_v < 2:
 /// |t̃ − t*| ≤ R·r_o + S·(R·r_v + 3u)·|t̃| + 2^-1073, S = safety ≥ 1 + u. Evaluated as C + B·|t̃|
-/// with C = S²·R·r_o + S·tiny and B = S·(S·R·r_v + 4u) ≥ S²·(R·r_v + 3u), from non-negative
-/// terms in a dozen roundings, which the outer S covers. (A sharper step also holds:
+/// with R' = 2·(1 + 2^-43)·reciprocal_bound(ṽ_i) ≥ S²·R, C = R'·r_o + S·tiny and B = R'·r_v +
+/// 4u·S ≥ S²·(R·r_v + 3u), from non-negative terms in a dozen roundings, which one of the two
+/// factors S covers; both are folded into R''s constant, five operations where
+/// S²·R·r_o + S·tiny and S·(S·R·r_v + 4u) took eight (2026-12-23, docs/performance.md). (A
+/// sharper step also holds:
 /// |ṽ_i|/(|ṽ_i| − r_v) = 1 + r_v/(|ṽ_i| − r_v) ≤ 1 + R·r_v, and the excess u·|q|·R·r_v is u times
 /// the r_v term, so 2u·|t̃| with an S² on R·r_v would do; 4u keeps the simpler derivation's
 /// margin, at most 2u·|t̃| more per crossing.) The numerator's u·|ñ| becomes 2u·|t̃|
@@ -327,8 +330,8 @@ struct SlabBound {
 };
 RAYFORM_INLINE SlabBound slab_bound(double v, double ro, double rv) {
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
-  const double r = 2 * reciprocal_bound(v);
-  return {safety * safety * r * ro + safety * tiny, safety * (safety * r * rv + 4 * u)};
+  const double r = 2 * (1 + 0x1p-43) * reciprocal_bound(v);
+  return {r * ro + safety * tiny, r * rv + 4 * u * safety};
 }
 
 /// The box's static filter, on the fast kernel's own slab arithmetic (unit_cube_slabs, the same
