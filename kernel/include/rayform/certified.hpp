@@ -322,9 +322,9 @@ template <class Shape>
 ///   rim margin's own evaluation) are folded into each term's constant as s₂ = 1 + 2^-43 ≥
 ///   safety², which leaves two multiplications out of the chain.
 /// `rayform bench --primitive P --seconds 1`, two rounds interleaved with the build before
-/// (certified ns; fast 2.5–2.9 for the plane, 3.5–4.2 for the disk): one radius, plane identity
-/// 4.2 → 3.9, translation 4.9–5.2 → 4.6–4.9, disk identity 7.8 → 7.3, translation 9.5 → 8.8;
-/// then the folded safety factors, disk identity 7.3 → 6.7, translation 8.8 → 8.3.
+/// (certified ns; fast 2.4–2.9 for the plane, 3.5–4.2 for the disk): plane identity 4.2 →
+/// 4.0–4.5, translation 4.9 → 4.3–4.6, disk identity 7.7 → 6.7–6.9, translation 9.4 → 7.5
+/// (each step's own numbers in docs/performance.md).
 /// NaN, ∞, and a t̃ or rim too close to call go on to the static filter: false.
 template <bool Disk>
 RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, CertifiedAnswer& answer) {
