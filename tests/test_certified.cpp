@@ -570,13 +570,13 @@ TEST_CASE("Certified, the plane's and the disk's identity and translation path: 
 }
 
 TEST_CASE("Certified, the disk's identity and translation path: rims reached from the axis", "[certified][reference]") {
-  // Rims reached from the axis: origins on the disk's axis (the origin term u·max|õ_i|
-  // is then zero) at heights from 2^-4 to 2^30, rays aimed within 64 ulps of the rim, so that
-  // what decides is t̃'s error carried along v into the point and the squares' roundings. Every
-  // decision must be the reference's and every enclosure hold (check_decided_answer). Checked
-  // by breaking the code: with the rim margin zeroed, decisions here go wrong. The t term alone
-  // guards a worst case of aligned roundings that random rays do not reach: with it left out,
-  // no decision here went wrong (it decided 7582 rays instead of 7084).
+  // Origins on the disk's axis (the rim bound's origin term u·max|õ_i| is then zero) at
+  // heights from 2^-4 to 2^30, rays aimed within 64 ulps of the rim, so that what decides is
+  // t̃'s error carried along v into the point and the squares' roundings. Every decision must
+  // be the reference's and every enclosure hold (check_decided_answer). Checked by breaking
+  // the code: with the rim margin zeroed, decisions here go wrong. The t term alone guards a
+  // worst case of aligned roundings that random rays do not reach: with it left out, no
+  // decision here went wrong (it decided 7582 rays instead of 7084).
   std::mt19937_64 rng(20261224);
   std::uniform_real_distribution<double> unit(-1, 1);
   std::uniform_int_distribution<int> rim_ulps(-64, 64);

@@ -658,9 +658,9 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
     // triangle comes here too, though its gradient is constant: its linear part is q·lo with
     // q = 0 at run time, and 0·NaN is NaN (test_extreme's case counts the mesh). A face, whose
     // part_gradient_linear is the constant zero, is refused before, in face_hit_in_world.
-    // Tested here,
-    // on the rare path, not where the pair is formed: there, on every transformed hit, it
-    // took the sphere's affine query from 25.1 to 26.1 ns (rayform bench, interleaved).
+    // Tested here, on the rare path, not where the pair is formed: there, on every
+    // transformed hit, it took the sphere's affine query from 25.1 to 26.1 ns (rayform bench,
+    // interleaved).
     const double speed = v.cwiseAbs().maxCoeff();
     const double size = std::max(p.hi.cwiseAbs().maxCoeff<Eigen::PropagateNaN>(), std::abs(s0) * speed);
     if (!(std::abs(correction) * speed <= 0x1p-10 * size && size < std::numeric_limits<double>::infinity())) {

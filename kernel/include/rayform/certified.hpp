@@ -342,9 +342,9 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
   if constexpr (Disk) {
     // E_i ≤ E for both i, from the ray's magnitudes (a ≥ |õ_i|, b ≥ |v_i|, which do not wait
     // for t): |p̃_i| ≤ (|õ_i| + |t̃·v_i|)·(1 + 2u), so E_i ≤ (r + u)·a + (E + 2u·|t̃|)·b + tiny up
-    // to (1 + 3u) factors, r = u or 0, and E + 2u·|t̃| ≤ 4u·(1 + 2^-46)·|t̃| + 2^-1039 under
-    // both kinds, at most 4u·(1 + 2^-42)·|t̃| + 2^-1038 times s₂. Per component, with |p̃_i| itself, the bound cost 3.8 of an 11 ns query in a
-    // scratch loop.
+    // to (1 + 3u) factors, r = u or 0. E + 2u·|t̃| ≤ 4u·(1 + 2^-46)·|t̃| + 2^-1039 under both
+    // kinds, and s₂ times that is at most 4u·(1 + 2^-42)·|t̃| + 2^-1038, the constant below. Per
+    // component, with |p̃_i| itself, the bound cost 3.8 of an 11 ns query in a scratch loop.
     const double a = std::max(std::abs(r.origin.x()), std::abs(r.origin.y()));
     const double b = std::max(std::abs(v.x()), std::abs(v.y()));
     constexpr double s2 = 1 + 0x1p-43;  // ≥ safety², folded into each term's constant
