@@ -407,8 +407,9 @@ TEST_CASE("Certified, the sphere's filter holds for every object ray within the 
   // inside it: a miss needs a − |o × v|² < 0, a hit ≥ 0 and the smaller root of f(t) = a·t² +
   // 2(o·v)·t + c inside [t̃ − E, t̃ + E] (lo ≤ t₁ iff lo is left of the vertex with f(lo) ≥ 0;
   // t₁ ≤ hi iff hi is right of it or f(hi) ≤ 0). Dropping any of these fails it (checked):
-  // E_D's input part Δw's term or its (2n_v + d_v)·d_v, E_D's rounding part, the translation
-  // branch's E_D, E_c's input part, E_s's E_D, and E_b or E_s from E_q. Not caught: either
+  // E_D's input part Δw's term or its (2n_v + d_v)·d_v, E_D's rounding part, E_c's input
+  // part, E_s's E_D, and E_b or E_s from E_q (checked before 2026-12-24, when translations
+  // took a branch of their own here and dropping its E_D failed it too). Not caught: either
   // half of E_b's input part alone, E_a's input part, and the rounding parts of E_b and E_c,
   // each covered here by the slack of the larger terms beside it.
   std::mt19937_64 random(20261224);
@@ -455,6 +456,60 @@ TEST_CASE("Certified, the sphere's filter holds for every object ray within the 
   // test checks little.
   CHECK(hits > 500);
   CHECK(misses > 500);
+}
+
+TEST_CASE("Certified, the sphere's and the cylinder's filters under translation: right for every origin within u·|õ_i|",
+          "[certified][reference]") {
+  // Under a translation the certified query gives these two filters no radii (r_o = r_v = 0,
+  // and the cylinder's slab u·|õ_z|): their rounding terms must also hold for an exact origin
+  // within u·|õ_i| of the kernel's õ_i in each component, the direction exact. On the object
+  // rays of every family's cases (grazing, starting on the surface, far, scaled), each decision
+  // is checked against the exact answer (exact::answer, rationals) for the origins at the
+  // eight corners of that box and four drawn inside it: the same hit or miss, and the
+  // enclosure the query returns around the exact t. Fails with the cylinder's slab given
+  // r_o = 0 instead (checked: a ray starting on a cap); the rounding terms' own additions for
+  // the relative error (docs/accuracy.md) are not caught, being smaller than the slack of the
+  // rounding bounds beside them on every ray tried.
+  std::mt19937_64 random(20261224);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  long hits = 0, misses = 0;
+  const auto check = [&](const auto& shape, const Ray& r, const detail::StaticFilter& f) {
+    if (f.outcome == detail::StaticFilter::Outcome::undecided) return;
+    const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
+    ++(hit ? hits : misses);
+    const detail::Enclosure enclosed = detail::enclosure(f.t, f.error);
+    CAPTURE(r.origin.transpose(), r.direction.transpose(), r.t_min, r.t_max, hit, f.t, f.error);
+    for (int point = 0; point < 12; ++point) {
+      exact::ExactRay exact_ray;
+      for (int k = 0; k < 3; ++k) {
+        const double side = point < 8 ? ((point >> k) & 1 ? 1.0 : -1.0) : unit(random);
+        exact_ray.o[k] = exact::rational(r.origin[k]) +
+                         exact::rational(side) * exact::rational(std::abs(r.origin[k])) * exact::rational(0x1p-53);
+        exact_ray.v[k] = exact::rational(r.direction[k]);
+      }
+      const exact::ExactAnswer e = exact::answer(shape, exact_ray, r);
+      CAPTURE(point);
+      REQUIRE(e.hit == hit);
+      if (!hit) continue;
+      REQUIRE(enclosed.lo <= e.t_lo);
+      REQUIRE(enclosed.hi >= e.t_hi);
+    }
+  };
+  for (const std::string& family : cases::suite_names()) {
+    CAPTURE(family);
+    for (const cases::Case& c : cases::suite_cases(family, "sphere", 300, 20261224)) {
+      const Ray r = to_object_space(c.transform, c.ray);
+      check(Sphere{}, r, detail::sphere_static_filter(r, 0, 0));
+    }
+    for (const cases::Case& c : cases::suite_cases(family, "cylinder", 300, 20261224)) {
+      const Ray r = to_object_space(c.transform, c.ray);
+      check(Cylinder{}, r, detail::cylinder_static_filter(r, 0, 0, 0x1p-53 * std::abs(r.origin.z())));
+    }
+  }
+  // Coverage: both outcomes decided often.
+  CAPTURE(hits, misses);
+  CHECK(hits > 1000);
+  CHECK(misses > 1000);
 }
 
 TEST_CASE("Certified, the disk's rim decision holds for every object ray within the radii", "[certified]") {

@@ -474,11 +474,26 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
   }
   if (prepared.bound.valid) {
     const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
-    const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound);
     // Assigned, not initialised: GCC 12 then keeps the filter's result in registers (measured,
     // rayform bench: the identity sphere's certified query 14.8 ns initialised, 12.5 assigned).
     detail::StaticFilter f;
-    f = detail::static_filter(prepared.instance.shape, object_ray, radii.origin, radii.direction);
+    if constexpr (std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Cylinder>) {
+      // Under a translation no radii: these filters' rounding terms also cover an exact origin
+      // within u·|õ_i| of the kernel's õ = fl(o + x) in each component, with x = −c exactly
+      // and the direction exact (static_filter.hpp). Certified/fast in rayform bench: the
+      // sphere's translation row 1.82 → 1.52–1.53, the cylinder's 1.74 → 1.64 (docs/accuracy.md).
+      const bool translated = m.kind() == TransformKind::translation;
+      const detail::ObjectRayRadii radii = translated ? detail::ObjectRayRadii{} : detail::radii(ray, prepared.bound);
+      if constexpr (std::is_same_v<Shape, Sphere>) {
+        f = detail::sphere_static_filter(object_ray, radii.origin, radii.direction);
+      } else {
+        const double slab_ro = translated ? detail::k_filter_u * std::abs(object_ray.origin.z()) : radii.origin;
+        f = detail::cylinder_static_filter(object_ray, radii.origin, radii.direction, slab_ro);
+      }
+    } else {
+      const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound);
+      f = detail::static_filter(prepared.instance.shape, object_ray, radii.origin, radii.direction);
+    }
     CertifiedAnswer answer;
     if (f.outcome == detail::StaticFilter::Outcome::miss) return answer;
     if (f.outcome == detail::StaticFilter::Outcome::hit) {

@@ -120,18 +120,27 @@ RAYFORM_INLINE Enclosure enclosure(double t, double e) {
 /// d_v = 2·rv and u = 2^-53 for the input parts (zero when ro = rv = 0, and then not
 /// computed), and the kernel's own ã = fl(ṽ·ṽ), õõ = fl(õ·õ) for the roundings:
 /// - a = ṽ·ṽ:           E_a = (2n_v + d_v)·d_v + 4u·ã
-/// - b = −õ·ṽ:          E_b = d_o·n_v + (n_o + d_o)·d_v + 4u·Σ|õ_i·ṽ_i|
-/// - c = õ·õ − 1:       E_c = (2n_o + d_o)·d_o + 5u·(õõ + 1)
-/// - D = a − |õ × ṽ|²:  E_D = (2n_v + d_v)·d_v + (2n_o·n_v + Δw)·Δw + 9u·ã·(1 + 2õõ),
-///   Δw = d_o·n_v + n_o·d_v + d_o·d_v ≥ |õ × ṽ − o* × v*|; the rounding part is gamma(8) of
-///   the expression in absolute values (a cross component carries gamma(2), its square
-///   gamma(5), the sum of squares gamma(7), the final subtraction one more), which is
+/// - b = −õ·ṽ:          E_b = d_o·n_v + (n_o + d_o)·d_v + 5u·Σ|õ_i·ṽ_i|
+/// - c = õ·õ − 1:       E_c = (2n_o + d_o)·d_o + 7u·õõ + 5u
+/// - D = a − |õ × ṽ|²:  E_D = (2n_v + d_v)·d_v + (2n_o·n_v + Δw)·Δw + 9u·ã + 22u·ã·õõ,
+///   Δw = d_o·n_v + n_o·d_v + d_o·d_v ≥ |õ × ṽ − o* × v*|; the roundings are gamma(8) of the
+///   expression in absolute values (a cross component carries gamma(2), its square gamma(5),
+///   the sum of squares gamma(7), the final subtraction one more), which is
 ///   Σṽ_i² + Σ(|õ_j·ṽ_k| + |õ_k·ṽ_j|)² ≤ |ṽ|² + 2·|õ|²·|ṽ|² ((x + y)² ≤ 2x² + 2y², and the
-///   six products õ_j²·ṽ_k², j ≠ k, are terms of |õ|²·|ṽ|²)
+///   six products õ_j²·ṽ_k², j ≠ k, are terms of |õ|²·|ṽ|²): 9u·ã·(1 + 2õõ)
 /// - s = √D:            E_s = E_D·(1 + u)/s̃ + 2u·s̃   (|√D̃ − √D*| ≤ E_D/√D̃)
 /// - q = b ± s:         E_q = E_b + E_s + 2u·|q̃|   (± is the sign the kernel chose, not b*'s)
 /// - t = x/y (c/q, q/a): E = (E_x + |t̃|·E_y)/(|ỹ| − E_y) + 2u·|t̃|, with |ỹ| ≥ 2E_y so
 ///   that 1/(|ỹ| − E_y) ≤ 2/|ỹ| ≤ fl(2/|ỹ|)·(1 + u).
+/// The terms in u beyond the roundings' (u·Σ|õ_i·ṽ_i| in E_b, 2u·õõ in E_c, 4u·ã·õõ in E_D)
+/// are the same bounds for an exact direction and an exact origin within u·|õ_i| of õ_i in
+/// each component, a translation's object ray (õ = fl(o + x), x = −c exactly; called with
+/// ro = rv = 0): |õ·ṽ − o*·ṽ| ≤ u·Σ|õ_i·ṽ_i|, |õ·õ − o*·o*| ≤ (2u + u²)·|õ|², and each cross
+/// component moves by u·m_k at most, m_k = |õ_i·ṽ_j| + |õ_j·ṽ_i| ≥ |w_k|, so |w|² by
+/// (2u + u²)·Σm_k² ≤ (4u + 2u²)·|õ|²·|ṽ|². For the other transforms, whose radii carry the
+/// input error, they are slack. In rayform bench, the translated sphere's certified query
+/// 15.1 → 12.6–12.7 ns (fast 8.3) against the radii and input parts it took before, the other
+/// rows 0.2–0.4 ns faster (docs/accuracy.md).
 /// Each E also gets 2^-1040 for roundings in the subnormal range (absolute, at most 2^-1075
 /// each). Every bound is evaluated in doubles from non-negative terms in fewer than 60
 /// roundings and multiplied by 1 + 2^-45 ≥ 1 + 256u, which covers those roundings and the few
@@ -148,36 +157,26 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
   const double discriminant = unit_sphere_discriminant(o, v);
   const double a = dot3(v, v);
   const double oo = dot3(o, o);
-  // The input parts with the subnormal term, times the safety factor (the input parts are zero
-  // for identity and exact translations, whose object ray is exact), and each E's rounding
-  // part after them, its constants premultiplied: the same bounds, in half the operations.
+  // The input parts with the subnormal term, times the safety factor (zero for the identity and
+  // translations, called with ro = rv = 0), and each E's rounding part after them, its
+  // constants premultiplied: the same bounds, in half the operations.
   constexpr double base = safety * tiny;
   double input_a = base, input_b = base, input_c = base, input_d = base;
-  if (rv == 0 && ro != 0) {
-    // A translation's: d_v = 0, so E_a's input part is zero and Δw = d_o·n_v (the general
-    // terms below with d_v = 0, which the compiler cannot drop from doubles).
-    const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(o.z());
-    const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z());
-    const double d_o = 2 * ro;
-    const double dw = d_o * n_v;
-    input_b = safety * dw + base;
-    input_c = safety * ((2 * n_o + d_o) * d_o) + base;
-    input_d = safety * ((2 * n_o * n_v + dw) * dw) + base;
-  } else if (ro != 0 || rv != 0) {
+  if (ro != 0 || rv != 0) {
     const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(o.z());
     const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z());
     const double d_o = 2 * ro, d_v = 2 * rv;
     const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
     const double part_a = (2 * n_v + d_v) * d_v;
     // The subnormal term added after the product: safety·(0 + tiny) multiplies a subnormal,
-    // which took a microcode assist (a translation's d_v = 0 makes the first part zero: the
-    // scratch loop's translation query went from 28 to 52 ns).
+    // which took a microcode assist (d_v = 0 makes the first part zero: a scratch loop's
+    // translation query, when translations still took this branch, went from 28 to 52 ns).
     input_a = safety * part_a + base;
     input_b = safety * (d_o * n_v + (n_o + d_o) * d_v) + base;
     input_c = safety * ((2 * n_o + d_o) * d_o) + base;
     input_d = safety * (part_a + (2 * n_o * n_v + dw) * dw) + base;
   }
-  const double e_d = input_d + a * (safety * 9 * u + safety * 18 * u * oo);
+  const double e_d = input_d + a * (safety * 9 * u + safety * 22 * u * oo);
   if (discriminant < -e_d) {
     out.outcome = Outcome::miss;  // no real root: the exact line misses the sphere
     return out;
@@ -189,8 +188,8 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
   const double ov = std::abs(o.x() * v.x()) + std::abs(o.y() * v.y()) + std::abs(o.z() * v.z());
   const double q = b + std::copysign(s, b);
   const double e_a = input_a + safety * 4 * u * a;
-  const double e_b = input_b + safety * 4 * u * ov;
-  const double e_c = input_c + safety * 5 * u * (oo + 1);
+  const double e_b = input_b + safety * 5 * u * ov;
+  const double e_c = input_c + (safety * 7 * u * oo + safety * 5 * u);
   const double e_s = safety * (e_d * (1 + u) / s + 2 * u * s + tiny);
   const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
   if (!(std::abs(q) >= 2 * e_q)) return out;
@@ -600,15 +599,22 @@ RAYFORM_INLINE StaticFilter span_filter(const Ray& r, BoundedCrossing side_in, B
 /// The cylinder's static filter: the solid x² + y² ≤ 1 cut by the slab (span_filter).
 /// - The side's quadratic in x, y is the sphere's in two dimensions, with the same bounds over
 ///   the xy 1-norms n_o, n_v: E_a = (2n_v + d_v)·d_v + 3u·ã, E_b = d_o·n_v + (n_o + d_o)·d_v +
-///   3u·n_o·n_v, E_c = (2n_o + d_o)·d_o + 4u·(n_o² + 1), E_D = E_a-input + (2n_o·n_v + Δw)·Δw +
-///   8u·(n_v² + (n_o·n_v)²) (ã two products and a sum, the cross product two and a difference,
-///   its square one more, the subtraction one: within gamma(6) of n_v² + (n_o·n_v)²).
+///   4u·n_o·n_v, E_c = (2n_o + d_o)·d_o + 6u·n_o² + 4u, E_D = E_a-input + (2n_o·n_v + Δw)·Δw +
+///   8u·n_v² + 10u·(n_o·n_v)² (the roundings: ã two products and a sum, the cross product two
+///   and a difference, its square one more, the subtraction one, within gamma(6) of n_v² +
+///   (n_o·n_v)²; b̃ gamma(3) of n_o·n_v, c̃ gamma(4) of n_o² + 1).
+/// - The terms in u beyond the roundings' (u·n_o·n_v in E_b, 2u·n_o² in E_c, 2u·(n_o·n_v)² in
+///   E_D) are the same bounds for an exact direction and an exact origin within u·|õ_i| of õ_i,
+///   a translation's object ray (called with r_o = r_v = 0), as the sphere's: b̃ and the cross
+///   product move by u·n_o·n_v at most, c̃ by (2u + u²)·n_o², the cross product's square by
+///   (2u + u²)·(n_o·n_v)²; the slab's crossings then take `slab_ro` = u·|õ_z| for r_o. For the
+///   other transforms they are slack, and slab_ro is r_o.
 /// - D̃ < −E_D is a decided miss: a line that misses the infinite cylinder misses the caps,
 ///   which lie inside it. D̃ > E_D with ã ≥ 2E_a gives the solid's interval between the two
 ///   roots (bounded_roots). An exactly zero v_xy (ã = 0, r_v = 0) gives all of t or nothing,
 ///   by the sign of c̃ against E_c. Anything else is undecided.
 /// - The caps are the slab's planes (slab_span), both surfaces.
-RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, double rv) {
+RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, double rv, double slab_ro) {
   using Outcome = StaticFilter::Outcome;
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   StaticFilter out;
@@ -633,9 +639,9 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
     input_b = d_o * n_v + (n_o + d_o) * d_v;
   }
   const double e_a = safety * (input_a + 3 * u * a + tiny);
-  const double e_d = safety * (input_d + 8 * u * (n_v * n_v + n_ov * n_ov) + tiny);
+  const double e_d = safety * (input_d + (8 * u * (n_v * n_v) + 10 * u * (n_ov * n_ov)) + tiny);
   const double c = o.x() * o.x() + o.y() * o.y() - 1;
-  const double e_c = safety * (input_c + 4 * u * (n_o * n_o + 1) + tiny);
+  const double e_c = safety * (input_c + (6 * u * (n_o * n_o) + 4 * u) + tiny);
   if (a == 0) {
     if (!(rv == 0 && v.x() == 0 && v.y() == 0)) return out;  // the exact v_xy may be nonzero
     if (c > e_c) {
@@ -650,10 +656,10 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
     }
     if (!(discriminant > e_d) || !(a >= 2 * e_a)) return out;  // tangency, or a* near 0
     const double b = o.x() * v.x() + o.y() * v.y();
-    const double e_b = safety * (input_b + 3 * u * n_ov + tiny);
+    const double e_b = safety * (input_b + 4 * u * n_ov + tiny);
     if (!bounded_roots(a, b, c, discriminant, e_a, e_b, e_c, e_d, side_in, side_out)) return out;
   }
-  const SlabSpan slab = slab_span(r, ro, rv);
+  const SlabSpan slab = slab_span(r, slab_ro, rv);
   if (slab.outcome != SpanOutcome::found) {
     if (slab.outcome == SpanOutcome::empty) out.outcome = Outcome::miss;
     return out;
@@ -862,7 +868,7 @@ RAYFORM_INLINE StaticFilter static_filter(const Box&, const Ray& r, double ro, d
   return box_static_filter(r, ro, rv);
 }
 RAYFORM_INLINE StaticFilter static_filter(const Cylinder&, const Ray& r, double ro, double rv) {
-  return cylinder_static_filter(r, ro, rv);
+  return cylinder_static_filter(r, ro, rv, ro);
 }
 RAYFORM_INLINE StaticFilter static_filter(const Cone&, const Ray& r, double ro, double rv) {
   return cone_static_filter(r, ro, rv);
