@@ -31,7 +31,13 @@ void check_filter_case(const cases::Case& c, bool benign, FilterCounts& n) {
   const Ray object_ray = to_object_space(m, c.ray);
   const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
   const Shape& shape = std::get<Shape>(c.shape);
-  const detail::StaticFilter f = detail::static_filter(shape, object_ray, r.origin, r.direction);
+  // The sphere's filter as the certified query runs it, on its instance's constants.
+  detail::StaticFilter f;
+  if constexpr (std::is_same_v<Shape, Sphere>) {
+    f = detail::sphere_static_filter(object_ray, certify(Instance{shape, m}).filter);
+  } else {
+    f = detail::static_filter(shape, object_ray, r.origin, r.direction);
+  }
   if (benign) ++n.benign;
   if (f.outcome == detail::StaticFilter::Outcome::undecided) return;
   ++n.decided;
@@ -402,20 +408,19 @@ TEST_CASE("Certified, the sphere's filter holds for every object ray within the 
   // (near tangency) or 0 to 0.9 from it, with origins 0 to 30 along the line from the point
   // nearest the centre (inside, near the surface, far), with radii r_o, r_v from 0 to 2^-10 of
   // the ray's size, over the whole line (t_min = −∞, t_max = ∞: the near root is the smaller
-  // one). Every exact ray (o, v) with |o_i − õ_i| ≤ r_o, |v_i − ṽ_i| ≤ r_v
+  // one). The filter's constants (sphere_filter_constants) take r_v as ρ_v·‖ṽ‖∞ and r_o as
+  // ρ_o·‖õ‖∞ on half the rays (the relative form of a linear transform's bound), as σ_o on the
+  // others. Every exact ray (o, v) with |o_i − õ_i| ≤ r_o, |v_i − ṽ_i| ≤ r_v
   // must get the decided answer, in rationals at the 64 corners of that box and 8 points drawn
   // inside it: a miss needs a − |o × v|² < 0, a hit ≥ 0 and the smaller root of f(t) = a·t² +
   // 2(o·v)·t + c inside [t̃ − E, t̃ + E] (lo ≤ t₁ iff lo is left of the vertex with f(lo) ≥ 0;
-  // t₁ ≤ hi iff hi is right of it or f(hi) ≤ 0). Dropping any of these fails it (checked):
-  // E_D's input part Δw's term or its (2n_v + d_v)·d_v, E_D's rounding part, E_c's input
-  // part, E_s's E_D, and E_b or E_s from E_q (checked before 2026-12-24, when translations
-  // took a branch of their own here and dropping its E_D failed it too). Not caught: either
-  // half of E_b's input part alone, E_a's input part, and the rounding parts of E_b and E_c,
-  // each covered here by the slack of the larger terms beside it.
+  // t₁ ≤ hi iff hi is right of it or f(hi) ≤ 0). docs/accuracy.md lists which of the
+  // constants' terms it catches when dropped (checked by breaking each).
   std::mt19937_64 random(20261224);
   std::uniform_real_distribution<double> unit(-1, 1), along(1.5, 30), near(0, 1.5), through(0, 0.9);
   std::uniform_int_distribution<int> graze_exponent(1, 50), relative(10, 55), scale(-20, 20);
-  std::bernoulli_distribution exact_origin(0.2), exact_direction(0.2), grazing(0.6), above(0.5), far(0.6);
+  std::bernoulli_distribution exact_origin(0.2), exact_direction(0.2), grazing(0.6), above(0.5), far(0.6),
+      relative_origin(0.5);
   long hits = 0, misses = 0;
   for (int i = 0; i < 6000; ++i) {
     const double dx = unit(random), dy = unit(random), dz = unit(random);
@@ -430,7 +435,12 @@ TEST_CASE("Certified, the sphere's filter holds for every object ray within the 
     const double ro = exact_origin(random) ? 0.0 : std::ldexp(o.cwiseAbs().maxCoeff(), -relative(random));
     const double rv = exact_direction(random) ? 0.0 : std::ldexp(v.cwiseAbs().maxCoeff(), -relative(random));
     const Ray ray{o, v, -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-    const detail::StaticFilter f = detail::sphere_static_filter(ray, ro, rv);
+    // r_o and r_v are powers of two times ‖õ‖∞ and ‖ṽ‖∞, so the relative forms are exact.
+    const double rho_v = rv / v.cwiseAbs().maxCoeff();
+    const detail::StaticFilter f =
+        relative_origin(random)
+            ? detail::sphere_static_filter(ray, detail::sphere_filter_constants(ro / o.cwiseAbs().maxCoeff(), 0, rho_v))
+            : detail::sphere_static_filter(ray, detail::sphere_filter_constants(0, ro, rho_v));
     if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
     const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
     ++(hit ? hits : misses);
@@ -452,18 +462,58 @@ TEST_CASE("Certified, the sphere's filter holds for every object ray within the 
     };
     for_exact_rays_within(o, v, ro, rv, random, check);
   }
-  // 3043 hits and 687 misses decided with this seed: fewer than 500 of either would mean the
+  // 3187 hits and 791 misses decided with this seed: fewer than 500 of either would mean the
   // test checks little.
   CHECK(hits > 500);
   CHECK(misses > 500);
 }
 
+TEST_CASE("Certified, a sphere too anisotropic for the relative constants: the balls and rationals decide",
+          "[certified][reference]") {
+  // Scales 10⁻⁸, 1 and 10⁸ (κ∞ = 10¹⁶) under a rotation: the bound's α·‖A‖∞ is far above 1/2,
+  // so the sphere's filter constants cannot be formed (sphere_constants) and must never decide,
+  // while the query still answers every ray, right, through the balls and the rationals. The
+  // rays: from points drawn around the ellipsoid toward points drawn on and near it.
+  const Transform m = Transform::rotate_z(0.7) * Transform::rotate_x(0.3) * Transform::scale({1e-8, 1, 1e8});
+  const CertifiedInstance<Sphere> prepared = certify(Instance<Sphere>{Sphere{}, m});
+  REQUIRE(prepared.bound.valid);
+  CHECK_FALSE(prepared.filter.d_square < std::numeric_limits<double>::infinity());
+  CHECK_FALSE(prepared.filter.b_dot < std::numeric_limits<double>::infinity());
+  std::mt19937_64 random(20261224);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  long hits = 0, misses = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d target_object(unit(random), unit(random), unit(random));
+    const Eigen::Vector3d target = m.world_from_object().topLeftCorner<3, 3>() * (1.2 * target_object) +
+                                   m.world_from_object().topRightCorner<3, 1>();
+    const Eigen::Vector3d origin = target + 3e8 * Eigen::Vector3d(unit(random), unit(random), unit(random));
+    const Ray ray{origin, target - origin};
+    const Ray object_ray = to_object_space(m, ray);
+    CHECK(detail::sphere_static_filter(object_ray, prepared.filter).outcome == detail::StaticFilter::Outcome::undecided);
+    const CertifiedAnswer a = intersect_certified(prepared, ray);
+    const auto exact = cases::exact_answer(cases::Case{nlohmann::json(i), Sphere{}, m, ray});
+    CAPTURE(i, origin.transpose(), target.transpose());
+    REQUIRE(a.hit.has_value() == exact.hit.has_value());
+    if (!exact.hit) {
+      ++misses;
+      continue;
+    }
+    ++hits;
+    REQUIRE(a.t_lo <= exact.hit->t_floor);
+    REQUIRE(a.t_hi >= exact.hit->t_ceil);
+  }
+  // Coverage: both outcomes (109 hits and 91 misses with this seed).
+  CAPTURE(hits, misses);
+  CHECK(hits > 20);
+  CHECK(misses > 20);
+}
+
 TEST_CASE("Certified, the sphere's, the cylinder's and the cone's filters under translation: right for every origin within u·|õ_i|",
           "[certified][reference]") {
-  // Under a translation the certified query gives the sphere's and the cylinder's filters no
-  // radii (r_o = r_v = 0, and the cylinder's slab u·|õ_z|), and the cone's the radius
-  // translated_origin_radius, u·‖õ‖∞: each must hold for every exact origin within u·|õ_i| of
-  // the kernel's õ_i in each component, the direction exact. On the object rays of every
+  // Under a translation the certified query gives the sphere's filter its translation
+  // constants, the cylinder's no radii (r_o = r_v = 0, and its slab u·|õ_z|), and the cone's
+  // the radius translated_origin_radius, u·‖õ‖∞: each must hold for every exact origin within
+  // u·|õ_i| of the kernel's õ_i in each component, the direction exact. On the object rays of every
   // family's cases (grazing, starting on the surface, far, scaled), each decision is checked
   // against the exact answer (exact::answer, rationals) for the origins at the eight corners
   // of that box and four drawn inside it: the same hit or miss, and the enclosure the query
@@ -500,7 +550,7 @@ TEST_CASE("Certified, the sphere's, the cylinder's and the cone's filters under 
     CAPTURE(family);
     for (const cases::Case& c : cases::suite_cases(family, "sphere", 300, 20261224)) {
       const Ray r = to_object_space(c.transform, c.ray);
-      check(Sphere{}, r, detail::sphere_static_filter(r, 0, 0));
+      check(Sphere{}, r, detail::sphere_static_filter(r, detail::sphere_translation_constants()));
     }
     for (const cases::Case& c : cases::suite_cases(family, "cylinder", 300, 20261224)) {
       const Ray r = to_object_space(c.transform, c.ray);

@@ -205,12 +205,56 @@ template <class Shape>
 using FaceNormals =
     std::conditional_t<k_planar<Shape>, Eigen::Vector3d,
                        std::conditional_t<std::is_same_v<Shape, Box>, std::array<Eigen::Vector3d, 3>, NoFaceNormal>>;
+/// The sphere's static-filter constants (detail::SphereFilterConstants); nothing for other shapes.
+struct NoFilterConstants {};
+template <class Shape>
+using FilterConstants = std::conditional_t<std::is_same_v<Shape, Sphere>, detail::SphereFilterConstants, NoFilterConstants>;
 template <class Shape>
 struct CertifiedInstance {
   Instance<Shape> instance;
   ObjectRayBound bound;
   FaceNormals<Shape> face_normal{};
+  FilterConstants<Shape> filter{};
 };
+
+namespace detail {
+/// The sphere filter's constants for a transform and its object-ray bound: the identity's are
+/// the roundings' alone, a translation's carry its one rounded addition, and the others the
+/// bound's radii in relative form. The world origin o = A·o* + c gives ‖o‖∞ ≤ ‖A‖∞·(‖õ‖∞ + r_o) +
+/// ‖c‖∞, so r_o = α·‖o‖∞ + β ≤ ρ_o·‖õ‖∞ + σ_o with ρ_o = α‖A‖/(1 − α‖A‖) and σ_o = (α‖c‖ + β)/(1 −
+/// α‖A‖), and likewise r_v ≤ ρ_v·‖ṽ‖∞, ρ_v = α_v‖A‖/(1 − α_v‖A‖) (α, β, α_v the bound's scales and
+/// offset, evaluated in outward-rounded intervals); where α‖A‖ or α_v‖A‖ is not below 1/2, or
+/// the intervals meet a NaN, the constants never decide and the balls do.
+/// sphere_relative_constants is the linear transforms' part (it may throw Undecided).
+inline SphereFilterConstants sphere_relative_constants(const Transform& m, const ObjectRayBound& bound) {
+  const Eigen::Matrix4d& f = m.world_from_object();
+  Interval norm_a(0), norm_c(0);
+  for (int i = 0; i < 3; ++i) {
+    Interval row(0);
+    for (int j = 0; j < 3; ++j) row += Interval(std::abs(f(i, j)));
+    norm_a = Interval(0, std::max(norm_a.hi, row.hi));
+    norm_c = Interval(0, std::max(norm_c.hi, std::abs(f(i, 3))));
+  }
+  const Interval gamma_o = Interval(bound.origin_scale) * norm_a, gamma_v = Interval(bound.direction_scale) * norm_a;
+  if (!(gamma_o.hi < 0.5 && gamma_v.hi < 0.5)) return sphere_undecided_constants();
+  const Interval rest_o = Interval(1) - Interval(gamma_o.hi), rest_v = Interval(1) - Interval(gamma_v.hi);
+  const double rho_o = (gamma_o / rest_o).hi;
+  const double sigma_o = ((Interval(bound.origin_scale) * norm_c + Interval(bound.origin_offset)) / rest_o).hi;
+  const double rho_v = (gamma_v / rest_v).hi;
+  return sphere_filter_constants(rho_o, sigma_o, rho_v);
+}
+
+inline SphereFilterConstants sphere_constants(const Transform& m, const ObjectRayBound& bound) {
+  if (m.kind() == TransformKind::identity) return {};
+  if (m.kind() == TransformKind::translation) return sphere_translation_constants();
+  if (!bound.valid) return sphere_undecided_constants();  // the query goes to the fallback anyway
+  try {
+    return sphere_relative_constants(m, bound);
+  } catch (const Undecided&) {
+    return sphere_undecided_constants();  // a NaN in the intervals (an overflowed norm)
+  }
+}
+}  // namespace detail
 template <class Shape>
 CertifiedInstance<Shape> certify(const Instance<Shape>& instance) {
   const Transform& m = instance.world_from_object;
@@ -221,6 +265,8 @@ CertifiedInstance<Shape> certify(const Instance<Shape>& instance) {
     for (int i = 0; i < 3; ++i) {
       prepared.face_normal[static_cast<std::size_t>(i)] = detail::normal_to_world_inline(m, Eigen::Vector3d::Unit(i));
     }
+  } else if constexpr (std::is_same_v<Shape, Sphere>) {
+    prepared.filter = detail::sphere_constants(m, prepared.bound);
   }
   return prepared;
 }
@@ -484,19 +530,17 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
     // Assigned, not initialised: GCC 12 then keeps the filter's result in registers (measured,
     // rayform bench: the identity sphere's certified query 14.8 ns initialised, 12.5 assigned).
     detail::StaticFilter f;
-    if constexpr (std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Cylinder>) {
-      // Under a translation no radii: these filters' rounding terms also cover an exact origin
+    if constexpr (std::is_same_v<Shape, Sphere>) {
+      f = detail::sphere_static_filter(object_ray, prepared.filter);
+    } else if constexpr (std::is_same_v<Shape, Cylinder>) {
+      // Under a translation no radii: the filter's rounding terms also cover an exact origin
       // within u·|õ_i| of the kernel's õ = fl(o + x) in each component, with x = −c exactly
       // and the direction exact (static_filter.hpp). Certified/fast in rayform bench: the
-      // sphere's translation row 1.82 → 1.52–1.53, the cylinder's 1.74 → 1.64 (docs/accuracy.md).
+      // cylinder's translation row 1.74 → 1.64 (docs/accuracy.md).
       const bool translated = m.kind() == TransformKind::translation;
       const detail::ObjectRayRadii radii = translated ? detail::ObjectRayRadii{} : detail::radii(ray, prepared.bound);
-      if constexpr (std::is_same_v<Shape, Sphere>) {
-        f = detail::sphere_static_filter(object_ray, radii.origin, radii.direction);
-      } else {
-        const double slab_ro = translated ? detail::k_filter_u * std::abs(object_ray.origin.z()) : radii.origin;
-        f = detail::cylinder_static_filter(object_ray, radii.origin, radii.direction, slab_ro);
-      }
+      const double slab_ro = translated ? detail::k_filter_u * std::abs(object_ray.origin.z()) : radii.origin;
+      f = detail::cylinder_static_filter(object_ray, radii.origin, radii.direction, slab_ro);
     } else if constexpr (std::is_same_v<Shape, Cone>) {
       // Under a translation the box's radius, u·‖õ‖∞ from the kernel's object origin, rather
       // than the prepared bound's from the world origin: certified/fast 1.98 → 1.87 in rayform

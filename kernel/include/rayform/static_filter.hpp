@@ -113,41 +113,104 @@ RAYFORM_INLINE Enclosure enclosure(double t, double e) {
   return {t - radius, t + radius};
 }
 
-/// The fast kernel's unit-sphere computation on the object ray (õ, ṽ) it computed, with a
-/// bound on how far each quantity is from its value on the exact object ray (o*, v*), where
-/// |õ_i − o*_i| ≤ ro and |ṽ_i − v*_i| ≤ rv for every i. Derived in docs/accuracy.md ("the
-/// sphere's static filter"); in short, with n_o = ‖õ‖₁ ≥ |õ|, n_v = ‖ṽ‖₁, d_o = 2·ro ≥ |δo|,
-/// d_v = 2·rv and u = 2^-53 for the input parts (zero when ro = rv = 0, and then not
-/// computed), and the kernel's own ã = fl(ṽ·ṽ), õõ = fl(õ·õ) for the roundings:
-/// - a = ṽ·ṽ:           E_a = (2n_v + d_v)·d_v + 4u·ã
-/// - b = −õ·ṽ:          E_b = d_o·n_v + (n_o + d_o)·d_v + 5u·Σ|õ_i·ṽ_i|
-/// - c = õ·õ − 1:       E_c = (2n_o + d_o)·d_o + 7u·õõ + 5u
-/// - D = a − |õ × ṽ|²:  E_D = (2n_v + d_v)·d_v + (2n_o·n_v + Δw)·Δw + 9u·ã + 22u·ã·õõ,
-///   Δw = d_o·n_v + n_o·d_v + d_o·d_v ≥ |õ × ṽ − o* × v*|; the roundings are gamma(8) of the
-///   expression in absolute values (a cross component carries gamma(2), its square gamma(5),
-///   the sum of squares gamma(7), the final subtraction one more), which is
+/// The sphere filter's constants for one transform: each bound below is a constant times one
+/// of the kernel's own quantities (docs/accuracy.md, "the sphere's static filter"), the
+/// safety factor folded in. certify forms them once per instance (sphere_filter_constants);
+/// the defaults are the identity's, the roundings alone.
+struct SphereFilterConstants {
+  // E_a = a·ã; E_b = b_dot·|b̃| + b_direction·‖ṽ‖₁; E_c = c_square·õõ + c_linear·‖õ‖₁ + c_one;
+  // E_D = ã·(d_one + d_linear·‖õ‖₁ + d_square·õõ); each with the subnormal term besides.
+  double a = k_filter_safety * 4 * k_filter_u;
+  double b_dot = k_filter_safety * 4 * k_filter_u * (1 + 4 * k_filter_u), b_direction = b_dot;
+  double c_square = k_filter_safety * 5 * k_filter_u, c_linear = 0, c_one = c_square;
+  double d_one = k_filter_safety * 9 * k_filter_u, d_linear = 0, d_square = k_filter_safety * 18 * k_filter_u;
+};
+
+/// Constants that never decide (every bound ∞): a transform whose bound cannot be put in the
+/// relative form.
+inline SphereFilterConstants sphere_undecided_constants() {
+  SphereFilterConstants k;
+  k.a = k.b_dot = k.b_direction = k.c_square = k.c_linear = k.c_one = k.d_one = k.d_linear = k.d_square = k_infinity;
+  return k;
+}
+
+/// The constants for an object ray whose kernel's doubles (õ, ṽ) are within ‖õ − o*‖∞ ≤
+/// ρ_o·‖õ‖∞ + σ_o and ‖ṽ − v*‖∞ ≤ ρ_v·‖ṽ‖∞ of the exact ray (o*, v*), all three arguments upper
+/// bounds; ∞ or NaN makes every bound ∞ (the filter never decides). Evaluated in outward-rounded
+/// intervals. Derived in docs/accuracy.md: with e_o = 2ρ_o, f_o = 2σ_o, e_v = 2ρ_v (so that
+/// |õ − o*| ≤ e_o·|õ| + f_o and |ṽ − v*| ≤ e_v·|ṽ| in 2-norms), g = e_o + e_v + e_o·e_v and
+/// h = f_o·(1 + e_v).
+inline SphereFilterConstants sphere_filter_constants(double rho_o, double sigma_o, double rho_v) {
+  // NaN would make the intervals throw; ∞ goes through them as ∞.
+  if (!(rho_o >= 0 && sigma_o >= 0 && rho_v >= 0)) return sphere_undecided_constants();
+  const Interval u(k_filter_u), one(1), two(2), s(k_filter_safety);
+  const Interval e_o = two * Interval(rho_o), f_o = two * Interval(sigma_o), e_v = two * Interval(rho_v);
+  const Interval g = e_o + e_v + e_o * e_v, h = f_o * (one + e_v);
+  const Interval b_dot = (Interval(4) * u + g) * (one + Interval(4) * u);
+  SphereFilterConstants k;
+  const auto upper = [&](const Interval& x) {
+    const double bound = (s * x).hi;
+    return bound >= 0 ? bound : k_infinity;  // NaN: never decides
+  };
+  k.a = upper(Interval(4) * u + two * e_v + e_v * e_v);
+  k.b_dot = upper(b_dot);
+  k.b_direction = upper(b_dot + h);
+  k.c_square = upper(Interval(5) * u + two * e_o + e_o * e_o);
+  k.c_linear = upper(two * f_o * (one + e_o));
+  k.c_one = upper(Interval(5) * u + f_o * f_o);
+  k.d_one = upper(Interval(9) * u + two * e_v + e_v * e_v + h * h);
+  k.d_linear = upper(two * h * (one + g));
+  k.d_square = upper(Interval(18) * u + two * g + g * g);
+  return k;
+}
+
+/// A translation's constants: the origin within u·|õ_i| of the exact one in each component
+/// (õ = fl(o + x), x = −c exactly), the direction exact: E_b's, E_c's and E_D's terms in u
+/// beyond the roundings' (docs/accuracy.md).
+inline SphereFilterConstants sphere_translation_constants() {
+  constexpr double u = k_filter_u, safety = k_filter_safety;
+  SphereFilterConstants k;
+  k.b_dot = k.b_direction = safety * 5 * u * (1 + 4 * u);
+  k.c_square = safety * 7 * u;
+  k.d_square = safety * 22 * u;
+  return k;
+}
+
+/// The sphere's static filter: the fast kernel's unit-sphere computation on the object ray
+/// (õ, ṽ) it computed, with a bound on how far each quantity is from its value on the exact
+/// object ray (o*, v*). Derived in docs/accuracy.md ("the sphere's static filter"); in short,
+/// with N_o = |õ|, N_v = |ṽ| and the instance's error model |õ − o*| ≤ e_o·N_o + f_o,
+/// |ṽ − v*| ≤ e_v·N_v (2-norms; sphere_filter_constants), g = e_o + e_v + e_o·e_v,
+/// h = f_o·(1 + e_v), u = 2^-53, and the kernel's own ã = fl(ṽ·ṽ), õõ = fl(õ·õ):
+/// - a = ṽ·ṽ:           E_a = (2e_v + e_v²)·ã + 4u·ã
+/// - b = −õ·ṽ:          E_b = (4u + g)·N_o·N_v + h·N_v, where on the hit path (D̃ > E_D, so
+///   the exact discriminant of the kernel's own (õ, ṽ) is positive and |õ × ṽ| < N_v)
+///   N_o·N_v ≤ |õ·ṽ| + |õ × ṽ| ≤ (|b̃| + N_v)/(1 − 3u), and N_v ≤ ‖ṽ‖₁
+/// - c = õ·õ − 1:       E_c = (2e_o + e_o²)·õõ + 2f_o·(1 + e_o)·N_o + f_o² + 5u·(õõ + 1), with
+///   N_o ≤ ‖õ‖₁
+/// - D = a − |õ × ṽ|²:  E_D = |Δa| + Δw·(2|w| + Δw) + 9u·ã·(1 + 2õõ), Δw = g·N_o·N_v + h·N_v ≥
+///   |õ × ṽ − o* × v*|, |w| = |õ × ṽ| ≤ N_o·N_v and N_o ≤ ‖õ‖₁ again; the roundings are
+///   gamma(8) of the expression in absolute values (a cross component carries gamma(2), its
+///   square gamma(5), the sum of squares gamma(7), the final subtraction one more), which is
 ///   Σṽ_i² + Σ(|õ_j·ṽ_k| + |õ_k·ṽ_j|)² ≤ |ṽ|² + 2·|õ|²·|ṽ|² ((x + y)² ≤ 2x² + 2y², and the
-///   six products õ_j²·ṽ_k², j ≠ k, are terms of |õ|²·|ṽ|²): 9u·ã·(1 + 2õõ)
+///   six products õ_j²·ṽ_k², j ≠ k, are terms of |õ|²·|ṽ|²)
 /// - s = √D:            E_s = E_D·(1 + u)/s̃ + 2u·s̃   (|√D̃ − √D*| ≤ E_D/√D̃)
 /// - q = b ± s:         E_q = E_b + E_s + 2u·|q̃|   (± is the sign the kernel chose, not b*'s)
 /// - t = x/y (c/q, q/a): E = (E_x + |t̃|·E_y)/(|ỹ| − E_y) + 2u·|t̃|, with |ỹ| ≥ 2E_y so
 ///   that 1/(|ỹ| − E_y) ≤ 2/|ỹ| ≤ fl(2/|ỹ|)·(1 + u).
-/// The terms in u beyond the roundings' (u·Σ|õ_i·ṽ_i| in E_b, 2u·õõ in E_c, 4u·ã·õõ in E_D)
-/// are the same bounds for an exact direction and an exact origin within u·|õ_i| of õ_i in
-/// each component, a translation's object ray (õ = fl(o + x), x = −c exactly; called with
-/// ro = rv = 0): |õ·ṽ − o*·ṽ| ≤ u·Σ|õ_i·ṽ_i|, |õ·õ − o*·o*| ≤ (2u + u²)·|õ|², and each cross
-/// component moves by u·m_k at most, m_k = |õ_i·ṽ_j| + |õ_j·ṽ_i| ≥ |w_k|, so |w|² by
-/// (2u + u²)·Σm_k² ≤ (4u + 2u²)·|õ|²·|ṽ|². For the other transforms, whose radii carry the
-/// input error, they are slack. In rayform bench, the translated sphere's certified query
-/// 15.1 → 12.6–12.7 ns (fast 8.3) against the radii and input parts it took before, the other
-/// rows 0.2–0.4 ns faster (docs/accuracy.md).
-/// Each E also gets 2^-1040 for roundings in the subnormal range (absolute, at most 2^-1075
-/// each). Every bound is evaluated in doubles from non-negative terms in fewer than 60
-/// roundings and multiplied by 1 + 2^-45 ≥ 1 + 256u, which covers those roundings and the few
-/// (1 + 2u) factors the derivation drops (|x̃/ỹ| ≤ |t̃|(1 + 2u) and the like). A decision is taken only when the
-/// quantity is farther from its threshold than its bound; otherwise the filter is undecided
-/// and the ball filter runs. NaN and ∞ anywhere leave it undecided.
-RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double rv) {
+/// So each of E_a, E_b, E_c and E_D is a few of the instance's constants times the kernel's
+/// own ã, |b̃|, ‖ṽ‖₁, ‖õ‖₁ and õõ: the same operations under every transform, where the
+/// bounds took the prepared radii and twenty operations of input parts a ray until 2026-12-24
+/// (`rayform bench --primitive sphere`: rigid, similarity and affine 20.1–20.2 → 17.2–17.3
+/// ns, fast 12.6). A translation's constants carry its one rounded addition instead, an origin within
+/// u·|õ_i| of the exact one in each component (sphere_translation_constants). Each E also gets
+/// 2^-1040 for roundings in the subnormal range (absolute, at most 2^-1075 each). The
+/// constants carry the safety factor 1 + 2^-45 ≥ 1 + 256u, which covers the bounds' own
+/// evaluation (a few roundings of non-negative terms) and the few (1 + 2u) factors the
+/// derivation drops (N_v² ≤ ã·(1 + 4u), |x̃/ỹ| ≤ |t̃|(1 + 2u) and the like). A decision is taken
+/// only when the quantity is farther from its threshold than its bound; otherwise the filter
+/// is undecided and the ball filter runs. NaN and ∞ anywhere leave it undecided.
+RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, const SphereFilterConstants& k) {
   using Outcome = StaticFilter::Outcome;
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   const Eigen::Vector3d& o = r.origin;
@@ -157,26 +220,9 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
   const double discriminant = unit_sphere_discriminant(o, v);
   const double a = dot3(v, v);
   const double oo = dot3(o, o);
-  // The input parts with the subnormal term, times the safety factor (zero for the identity and
-  // translations, called with ro = rv = 0), and each E's rounding part after them, its
-  // constants premultiplied: the same bounds, in half the operations.
+  const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(o.z());
   constexpr double base = safety * tiny;
-  double input_a = base, input_b = base, input_c = base, input_d = base;
-  if (ro != 0 || rv != 0) {
-    const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(o.z());
-    const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z());
-    const double d_o = 2 * ro, d_v = 2 * rv;
-    const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
-    const double part_a = (2 * n_v + d_v) * d_v;
-    // The subnormal term added after the product: safety·(0 + tiny) multiplies a subnormal,
-    // which took a microcode assist (d_v = 0 makes the first part zero: a scratch loop's
-    // translation query, when translations still took this branch, went from 28 to 52 ns).
-    input_a = safety * part_a + base;
-    input_b = safety * (d_o * n_v + (n_o + d_o) * d_v) + base;
-    input_c = safety * ((2 * n_o + d_o) * d_o) + base;
-    input_d = safety * (part_a + (2 * n_o * n_v + dw) * dw) + base;
-  }
-  const double e_d = input_d + a * (safety * 9 * u + safety * 22 * u * oo);
+  const double e_d = base + a * ((k.d_one + k.d_linear * n_o) + k.d_square * oo);
   if (discriminant < -e_d) {
     out.outcome = Outcome::miss;  // no real root: the exact line misses the sphere
     return out;
@@ -185,11 +231,11 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, double ro, double
   const double b = -dot3(o, v);
   const double c = oo - 1.0;
   const double s = std::sqrt(discriminant);
-  const double ov = std::abs(o.x() * v.x()) + std::abs(o.y() * v.y()) + std::abs(o.z() * v.z());
+  const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z());
   const double q = b + std::copysign(s, b);
-  const double e_a = input_a + safety * 4 * u * a;
-  const double e_b = input_b + safety * 5 * u * ov;
-  const double e_c = input_c + (safety * 7 * u * oo + safety * 5 * u);
+  const double e_a = base + k.a * a;
+  const double e_b = base + (k.b_dot * std::abs(b) + k.b_direction * n_v);
+  const double e_c = base + ((k.c_one + k.c_linear * n_o) + k.c_square * oo);
   const double e_s = safety * (e_d * (1 + u) / s + 2 * u * s + tiny);
   const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
   if (!(std::abs(q) >= 2 * e_q)) return out;
@@ -855,6 +901,13 @@ inline StaticFilter mesh_static_filter(const Mesh& mesh, const Ray& r, double ro
 }
 
 /// The static filter of each primitive, by overload: certified.hpp's first stage.
+/// The sphere's filter for absolute radii r_o, r_v (σ_o = r_o, ρ_v = r_v/‖ṽ‖∞): per ray, for
+/// tests; the certified query takes its instance's constants.
+inline StaticFilter sphere_static_filter(const Ray& r, double ro, double rv) {
+  const double v = r.direction.cwiseAbs().maxCoeff();
+  if (rv != 0 && !(v > 0 && v < k_infinity)) return sphere_static_filter(r, sphere_undecided_constants());
+  return sphere_static_filter(r, sphere_filter_constants(0, ro, rv == 0 ? 0.0 : (Interval(rv) / Interval(v)).hi));
+}
 RAYFORM_INLINE StaticFilter static_filter(const Sphere&, const Ray& r, double ro, double rv) {
   return sphere_static_filter(r, ro, rv);
 }
