@@ -900,17 +900,8 @@ inline StaticFilter mesh_static_filter(const Mesh& mesh, const Ray& r, double ro
   return out;
 }
 
-/// The static filter of each primitive, by overload: certified.hpp's first stage.
-/// The sphere's filter for absolute radii r_o, r_v (σ_o = r_o, ρ_v = r_v/‖ṽ‖∞): per ray, for
-/// tests; the certified query takes its instance's constants.
-inline StaticFilter sphere_static_filter(const Ray& r, double ro, double rv) {
-  const double v = r.direction.cwiseAbs().maxCoeff();
-  if (rv != 0 && !(v > 0 && v < k_infinity)) return sphere_static_filter(r, sphere_undecided_constants());
-  return sphere_static_filter(r, sphere_filter_constants(0, ro, rv == 0 ? 0.0 : (Interval(rv) / Interval(v)).hi));
-}
-RAYFORM_INLINE StaticFilter static_filter(const Sphere&, const Ray& r, double ro, double rv) {
-  return sphere_static_filter(r, ro, rv);
-}
+/// The static filter of each primitive on object-ray radii, by overload: certified.hpp's first
+/// stage. The sphere's takes its instance's constants instead (sphere_static_filter).
 RAYFORM_INLINE StaticFilter static_filter(const Plane&, const Ray& r, double ro, double rv) {
   return planar_static_filter<false>(r, ro, rv);
 }
