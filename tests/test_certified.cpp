@@ -468,6 +468,44 @@ TEST_CASE("Certified, the sphere's filter holds for every object ray within the 
   CHECK(misses > 500);
 }
 
+TEST_CASE("Certified, the relative form of the object-ray bound holds for the exact object ray",
+          "[certified][reference]") {
+  // detail::relative_ray_bound, which the sphere's filter constants are formed from: for the
+  // rigid, similarity and affine transforms and the rays of every family's cases, the kernel's
+  // object ray (õ, ṽ) must be within ρ_o·‖õ‖∞ + σ_o and ρ_v·‖ṽ‖∞ of the exact one
+  // (exact::exact_object_ray, rationals) in every component. Fails with ‖A‖∞ dropped from
+  // both ρ_o and ρ_v, or from ρ_v alone (checked), which no decision of the reference tests
+  // caught (only the anisotropic test below noticed, by its constants no longer being ∞).
+  long checked = 0;
+  for (const std::string& family : cases::suite_names()) {
+    for (const cases::Case& c : cases::suite_cases(family, "sphere", 400, 20261224)) {
+      const Transform& m = c.transform;
+      if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) continue;
+      const ObjectRayBound bound = object_ray_bound(m);
+      if (!bound.valid) continue;
+      const std::optional<detail::RelativeRayBound> relative = detail::relative_ray_bound(m, bound);
+      if (!relative) continue;
+      const Ray r = to_object_space(m, c.ray);
+      const exact::ExactRay e = exact::exact_object_ray(m, c.ray);
+      const exact::Rational ro = exact::rational(relative->rho_o) * exact::rational(r.origin.cwiseAbs().maxCoeff()) +
+                                 exact::rational(relative->sigma_o);
+      const exact::Rational rv = exact::rational(relative->rho_v) * exact::rational(r.direction.cwiseAbs().maxCoeff());
+      CAPTURE(family, c.id);
+      for (int k = 0; k < 3; ++k) {
+        const exact::Rational d_o = exact::rational(r.origin[k]) - e.o[k], dv = exact::rational(r.direction[k]) - e.v[k];
+        REQUIRE(d_o <= ro);
+        REQUIRE(-d_o <= ro);
+        REQUIRE(dv <= rv);
+        REQUIRE(-dv <= rv);
+      }
+      ++checked;
+    }
+  }
+  // Coverage: 3200 cases checked with this seed (the suites' spheres all have linear transforms).
+  CAPTURE(checked);
+  CHECK(checked > 1500);
+}
+
 TEST_CASE("Certified, a sphere too anisotropic for the relative constants: the balls and rationals decide",
           "[certified][reference]") {
   // Scales 10⁻⁸, 1 and 10⁸ (κ∞ = 10¹⁶) under a rotation: the bound's α·‖A‖∞ is far above 1/2,

@@ -225,8 +225,12 @@ namespace detail {
 /// α‖A‖), and likewise r_v ≤ ρ_v·‖ṽ‖∞, ρ_v = α_v‖A‖/(1 − α_v‖A‖) (α, β, α_v the bound's scales and
 /// offset, evaluated in outward-rounded intervals); where α‖A‖ or α_v‖A‖ is not below 1/2, or
 /// the intervals meet a NaN, the constants never decide and the balls do.
-/// sphere_relative_constants is the linear transforms' part (it may throw Undecided).
-inline SphereFilterConstants sphere_relative_constants(const Transform& m, const ObjectRayBound& bound) {
+/// relative_ray_bound gives ρ_o, σ_o, ρ_v for a linear transform (nothing where α‖A‖ or α_v‖A‖
+/// is not below 1/2; it may throw Undecided), sphere_relative_constants the constants from them.
+struct RelativeRayBound {
+  double rho_o = 0, sigma_o = 0, rho_v = 0;
+};
+inline std::optional<RelativeRayBound> relative_ray_bound(const Transform& m, const ObjectRayBound& bound) {
   const Eigen::Matrix4d& f = m.world_from_object();
   Interval norm_a(0), norm_c(0);
   for (int i = 0; i < 3; ++i) {
@@ -236,12 +240,17 @@ inline SphereFilterConstants sphere_relative_constants(const Transform& m, const
     norm_c = Interval(0, std::max(norm_c.hi, std::abs(f(i, 3))));
   }
   const Interval gamma_o = Interval(bound.origin_scale) * norm_a, gamma_v = Interval(bound.direction_scale) * norm_a;
-  if (!(gamma_o.hi < 0.5 && gamma_v.hi < 0.5)) return sphere_undecided_constants();
+  if (!(gamma_o.hi < 0.5 && gamma_v.hi < 0.5)) return std::nullopt;
   const Interval rest_o = Interval(1) - Interval(gamma_o.hi), rest_v = Interval(1) - Interval(gamma_v.hi);
-  const double rho_o = (gamma_o / rest_o).hi;
-  const double sigma_o = ((Interval(bound.origin_scale) * norm_c + Interval(bound.origin_offset)) / rest_o).hi;
-  const double rho_v = (gamma_v / rest_v).hi;
-  return sphere_filter_constants(rho_o, sigma_o, rho_v);
+  RelativeRayBound r;
+  r.rho_o = (gamma_o / rest_o).hi;
+  r.sigma_o = ((Interval(bound.origin_scale) * norm_c + Interval(bound.origin_offset)) / rest_o).hi;
+  r.rho_v = (gamma_v / rest_v).hi;
+  return r;
+}
+inline SphereFilterConstants sphere_relative_constants(const Transform& m, const ObjectRayBound& bound) {
+  const std::optional<RelativeRayBound> r = relative_ray_bound(m, bound);
+  return r ? sphere_filter_constants(r->rho_o, r->sigma_o, r->rho_v) : sphere_undecided_constants();
 }
 
 inline SphereFilterConstants sphere_constants(const Transform& m, const ObjectRayBound& bound) {
@@ -543,7 +552,7 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
       f = detail::cylinder_static_filter(object_ray, radii.origin, radii.direction, slab_ro);
     } else if constexpr (std::is_same_v<Shape, Cone>) {
       // Under a translation the box's radius, u·‖õ‖∞ from the kernel's object origin, rather
-      // than the prepared bound's from the world origin: certified/fast 1.98 → 1.87 in rayform
+      // than the prepared bound's from the world origin: certified/fast 1.98 → 1.87–1.91 in rayform
       // bench. (The cone's õ_w = fl(1 − õ_z)/2 has an error of u·|õ_z|/2 that is not relative
       // to õ_w, so the sphere's and the cylinder's fold would not drop its input parts.)
       const detail::ObjectRayRadii radii = m.kind() == TransformKind::translation
