@@ -566,9 +566,15 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
     CertifiedAnswer answer;
     if (f.outcome == detail::StaticFilter::Outcome::miss) return answer;
     if (f.outcome == detail::StaticFilter::Outcome::hit) {
-      const detail::Enclosure enclosed = detail::enclosure(f.t, f.error);
-      answer.t_lo = enclosed.lo;
-      answer.t_hi = enclosed.hi;
+      if constexpr (std::is_same_v<Shape, Sphere>) {
+        // The sphere's bound is the enclosure's radius already (sphere_static_filter).
+        answer.t_lo = f.t - f.error;
+        answer.t_hi = f.t + f.error;
+      } else {
+        const detail::Enclosure enclosed = detail::enclosure(f.t, f.error);
+        answer.t_lo = enclosed.lo;
+        answer.t_hi = enclosed.hi;
+      }
       // A face's world normal is the prepared one (certify): +z's for the plane and the disk,
       // ±1 times e_axis's for the box, whose object normal is ±e_axis exactly. Other shapes
       // call normal_to_world: forced inline for every shape, the cone's rigid query went from

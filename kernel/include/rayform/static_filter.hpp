@@ -41,7 +41,7 @@ RAYFORM_INLINE double reciprocal_bound(double x) {
 struct StaticFilter {
   enum class Outcome { undecided, miss, hit } outcome = Outcome::undecided;
   double t = 0;      ///< the fast kernel's t (a hit)
-  double error = 0;  ///< |t − t_exact| ≤ error (a hit)
+  double error = 0;  ///< |t − t_exact| ≤ error (a hit); the sphere's is its enclosure's radius
   // Zeros by the components' constructor: with Eigen's Zero() expression GCC kept the default
   // constructor out of line, two calls in the cylinder's and cone's certified loops.
   Eigen::Vector3d point{0.0, 0.0, 0.0};   ///< the fast kernel's object point (a hit)
@@ -96,6 +96,13 @@ enum class Placement { inside, outside, undecided };
 RAYFORM_INLINE Placement place(double t, double e, const Ray& r) {
   if (t - e > r.t_min && t + e < r.t_max) return Placement::inside;
   if (t + e <= r.t_min || t - e >= r.t_max) return Placement::outside;
+  return Placement::undecided;
+}
+/// The same for an exact t known to lie in [lo, hi] (doubles): inside when lo > t_min and hi <
+/// t_max, outside when hi ≤ t_min or lo ≥ t_max. NaN leaves it undecided.
+RAYFORM_INLINE Placement place_bracket(double lo, double hi, const Ray& r) {
+  if (lo > r.t_min && hi < r.t_max) return Placement::inside;
+  if (hi <= r.t_min || lo >= r.t_max) return Placement::outside;
   return Placement::undecided;
 }
 
@@ -195,7 +202,8 @@ inline SphereFilterConstants sphere_translation_constants() {
 ///   Σṽ_i² + Σ(|õ_j·ṽ_k| + |õ_k·ṽ_j|)² ≤ |ṽ|² + 2·|õ|²·|ṽ|² ((x + y)² ≤ 2x² + 2y², and the
 ///   six products õ_j²·ṽ_k², j ≠ k, are terms of |õ|²·|ṽ|²)
 /// - s = √D:            E_s = E_D·(1 + u)/s̃ + 2u·s̃   (|√D̃ − √D*| ≤ E_D/√D̃)
-/// - q = b ± s:         E_q = E_b + E_s + 2u·|q̃|   (± is the sign the kernel chose, not b*'s)
+/// - q = b ± s:         E_q = E_b + E_s + 2u·|q̃| ≤ E_b + E_D·(1 + u)/s̃ + 4u·|q̃|   (± is the
+///   sign the kernel chose, not b*'s; |q̃| = fl(|b̃| + s̃) ≥ s̃, rounding being monotone)
 /// - t = x/y (c/q, q/a): E = (E_x + |t̃|·E_y)/(|ỹ| − E_y) + 2u·|t̃|, with |ỹ| ≥ 2E_y so
 ///   that 1/(|ỹ| − E_y) ≤ 2/|ỹ| ≤ fl(2/|ỹ|)·(1 + u).
 /// So each of E_a, E_b, E_c and E_D is a few of the instance's constants times the kernel's
@@ -203,13 +211,23 @@ inline SphereFilterConstants sphere_translation_constants() {
 /// bounds took the prepared radii and twenty operations of input parts a ray until 2026-12-24
 /// (`rayform bench --primitive sphere`: rigid, similarity and affine 20.1–20.2 → 17.2–17.3
 /// ns, fast 12.6). A translation's constants carry its one rounded addition instead, an origin within
-/// u·|õ_i| of the exact one in each component (sphere_translation_constants). Each E also gets
-/// 2^-1040 for roundings in the subnormal range (absolute, at most 2^-1075 each). The
-/// constants carry the safety factor 1 + 2^-45 ≥ 1 + 256u, which covers the bounds' own
-/// evaluation (a few roundings of non-negative terms) and the few (1 + 2u) factors the
-/// derivation drops (N_v² ≤ ã·(1 + 4u), |x̃/ỹ| ≤ |t̃|(1 + 2u) and the like). A decision is taken
-/// only when the quantity is farther from its threshold than its bound; otherwise the filter
-/// is undecided and the ball filter runs. NaN and ∞ anywhere leave it undecided.
+/// u·|õ_i| of the exact one in each component (sphere_translation_constants). The roundings
+/// in the subnormal range (absolute, at most 2^-1075 each) get 2^-1040 in E_D, E_a and t's
+/// bound, and 3·2^-1040 in E_q for E_b's, E_s's and q̃'s; E_c's are inside c_one, which is at
+/// least 5u·(1 + 2^-45), 2^-96 beyond the 5u it covers. The constants carry the safety factor
+/// 1 + 2^-45 ≥ 1 + 256u, which covers the bounds' own evaluation (a few roundings of
+/// non-negative terms) and the few (1 + 2u) factors the derivation drops (N_v² ≤ ã·(1 + 4u),
+/// |x̃/ỹ| ≤ |t̃|(1 + 2u) and the like). A decision is taken only when the quantity is farther
+/// from its threshold than its bound; otherwise the filter is undecided and the ball filter
+/// runs. NaN and ∞ anywhere leave it undecided.
+///
+/// t's bound is returned as the radius R of the enclosure itself, R = safety·(E' + 3u·|t̃| +
+/// 2^-1040) with E' = (E_x + |t̃|·E_y)·fl(2/|ỹ|): one more u·|t̃| than E, so that R·(1 − u) ≥ E +
+/// u·|t̃| + 2^-1075 and fl(t̃ − R) ≤ t* ≤ fl(t̃ + R) (enclosure()'s argument). The placement
+/// tests those two doubles (place_bracket), so one radius serves both, as in the planar
+/// identity path (certified_axis_crossing): rigid, similarity and affine certified/fast 1.38 →
+/// 1.33 in `rayform bench --primitive sphere` (two runs interleaved), the enclosures up to
+/// 0.1% wider. The caller takes the enclosure as [fl(t̃ − R), fl(t̃ + R)] (certified.hpp).
 RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, const SphereFilterConstants& k) {
   using Outcome = StaticFilter::Outcome;
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
@@ -234,28 +252,29 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, const SphereFilte
   const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z());
   const double q = b + std::copysign(s, b);
   const double e_a = base + k.a * a;
-  const double e_b = base + (k.b_dot * std::abs(b) + k.b_direction * n_v);
-  const double e_c = base + ((k.c_one + k.c_linear * n_o) + k.c_square * oo);
-  const double e_s = safety * (e_d * (1 + u) / s + 2 * u * s + tiny);
-  const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
+  const double e_b = k.b_dot * std::abs(b) + k.b_direction * n_v;
+  const double e_c = (k.c_one + k.c_linear * n_o) + k.c_square * oo;
+  const double e_q = safety * (e_b + e_d * (safety * (1 + u)) / s + 4 * u * std::abs(q) + 3 * tiny);
   if (!(std::abs(q) >= 2 * e_q)) return out;
   // q > 0: near = c/q, far = q/a; q < 0: near = q/a, far = c/q (the exact roots keep this
   // order: the sign chosen for q, not b's, says which formula is the smaller root). The far
   // root's division only where the kernel does it, and a's test only where a divides.
-  // The quotients' bounds divide (quotient_error_divided: E_q has 2u·|q̃| and E_a 4u·ã).
-  const auto error = [](double t, double e_x, double y, double e_y) RAYFORM_INLINE_LAMBDA {
-    return quotient_error_divided(t, e_x, y, e_y);
+  // The quotients' bounds divide, as quotient_error_divided does (E_q has 4u·|q̃| and E_a
+  // 4u·ã), and are the enclosure's radius (above).
+  const auto radius = [](double t, double e_x, double y, double e_y) RAYFORM_INLINE_LAMBDA {
+    const double magnitude = std::abs(t);
+    return k_filter_safety * ((e_x + magnitude * e_y) * (2 / std::abs(y)) + 3 * k_filter_u * magnitude + k_filter_tiny);
   };
   const bool positive = q > 0;
   if (!positive && !(a >= 2 * e_a)) return out;
   double t = positive ? c / q : q / a;
-  double e = positive ? error(t, e_c, q, e_q) : error(t, e_q, a, e_a);
-  Placement placement = place(t, e, r);
+  double e = positive ? radius(t, e_c, q, e_q) : radius(t, e_q, a, e_a);
+  Placement placement = place_bracket(t - e, t + e, r);
   if (placement == Placement::outside) {
     if (positive && !(a >= 2 * e_a)) return out;
     t = positive ? q / a : c / q;
-    e = positive ? error(t, e_q, a, e_a) : error(t, e_c, q, e_q);
-    placement = place(t, e, r);
+    e = positive ? radius(t, e_q, a, e_a) : radius(t, e_c, q, e_q);
+    placement = place_bracket(t - e, t + e, r);
   }
   if (placement == Placement::undecided) return out;
   if (placement == Placement::outside) {
