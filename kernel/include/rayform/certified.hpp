@@ -328,6 +328,11 @@ template <class Shape>
   }
 }
 
+/// The shapes whose static filter's bound on a hit is its enclosure's radius already
+/// (quotient_error_divided, slab_bound): the hit's enclosure is [fl(t̃ − e), fl(t̃ + e)], with
+/// no second radius (enclosure()). The others' take enclosure().
+template <class Shape>
+inline constexpr bool k_filter_radius = std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Cylinder> || std::is_same_v<Shape, Cone>;
 /// certified_by_balls behind a call GCC is told is cold, for every shape but the cone. A cold
 /// callee makes GCC treat the static filter's undecided branch as unlikely in the inlined
 /// query, and lay out and allocate the query around that. Measured on 2026-12-20 in three
@@ -566,8 +571,8 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
     CertifiedAnswer answer;
     if (f.outcome == detail::StaticFilter::Outcome::miss) return answer;
     if (f.outcome == detail::StaticFilter::Outcome::hit) {
-      if constexpr (std::is_same_v<Shape, Sphere>) {
-        // The sphere's bound is the enclosure's radius already (sphere_static_filter).
+      if constexpr (detail::k_filter_radius<Shape>) {
+        // The bound is the enclosure's radius already (quotient_error_divided, slab_bound).
         answer.t_lo = f.t - f.error;
         answer.t_hi = f.t + f.error;
       } else {

@@ -77,9 +77,15 @@ RAYFORM_INLINE double quotient_error(double t, double e_x, double y, double e_y)
 /// dropped (1 + u). Only for an e_y with a term of at least u·|ỹ|, so that an infinite ỹ, whose
 /// reciprocal is 0, still makes the bound ∞ or NaN (undecided). Measured with the sphere's
 /// identity query in a scratch loop, with its E_s's division: certified/fast 1.73 → 1.65.
+/// It is an enclosure radius R too: with 3u·|t̃| where the bound needs 2u·|t̃|, R·(1 − u) ≥ E +
+/// u·|t̃| + 2^-1075 for the bound E above, so fl(t̃ − R) ≤ t* ≤ fl(t̃ + R) (enclosure()'s
+/// argument), and the filters that take it (the sphere's roots, the cylinder's and the
+/// cone's sides) place t̃ and bracket it with those two doubles, without enclosure()'s second
+/// radius: certified/fast 1.37–1.38 → 1.33–1.34 for the sphere's rigid, similarity and
+/// affine rows in rayform bench (docs/performance.md).
 RAYFORM_INLINE double quotient_error_divided(double t, double e_x, double y, double e_y) {
   const double magnitude = std::abs(t);
-  return k_filter_safety * ((e_x + magnitude * e_y) * (2 / std::abs(y)) + 2 * k_filter_u * magnitude + k_filter_tiny);
+  return k_filter_safety * ((e_x + magnitude * e_y) * (2 / std::abs(y)) + 3 * k_filter_u * magnitude + k_filter_tiny);
 }
 
 /// Whether the exact b* exceeds the exact a*, for a* within e_a of ã and b* within e_b of b̃:
@@ -93,16 +99,11 @@ RAYFORM_INLINE bool exceeds(double b, double e_b, double a, double e_a) { return
 /// differences compare correctly with these tests: rounding is monotone and t_min, t_max are
 /// doubles. NaN or ∞ in e leaves it undecided.
 enum class Placement { inside, outside, undecided };
+/// For a bound that is an enclosure radius as well (quotient_error_divided, slab_bound),
+/// fl(t̃ − e) ≤ t* ≤ fl(t̃ + e), and these same tests are the exact ones on that bracket.
 RAYFORM_INLINE Placement place(double t, double e, const Ray& r) {
   if (t - e > r.t_min && t + e < r.t_max) return Placement::inside;
   if (t + e <= r.t_min || t - e >= r.t_max) return Placement::outside;
-  return Placement::undecided;
-}
-/// The same for an exact t known to lie in [lo, hi] (doubles): inside when lo > t_min and hi <
-/// t_max, outside when hi ≤ t_min or lo ≥ t_max. NaN leaves it undecided.
-RAYFORM_INLINE Placement place_bracket(double lo, double hi, const Ray& r) {
-  if (lo > r.t_min && hi < r.t_max) return Placement::inside;
-  if (hi <= r.t_min || lo >= r.t_max) return Placement::outside;
   return Placement::undecided;
 }
 
@@ -222,10 +223,11 @@ inline SphereFilterConstants sphere_translation_constants() {
 /// runs. NaN and ∞ anywhere leave it undecided.
 ///
 /// t's bound is returned as the radius R of the enclosure itself, R = safety·(E' + 3u·|t̃| +
-/// 2^-1040) with E' = (E_x + |t̃|·E_y)·fl(2/|ỹ|): one more u·|t̃| than E, so that R·(1 − u) ≥ E +
-/// u·|t̃| + 2^-1075 and fl(t̃ − R) ≤ t* ≤ fl(t̃ + R) (enclosure()'s argument). The placement
-/// tests those two doubles (place_bracket), so one radius serves both, as in the planar
-/// identity path (certified_axis_crossing): rigid, similarity and affine certified/fast 1.38 →
+/// 2^-1040) with E' = (E_x + |t̃|·E_y)·fl(2/|ỹ|) (quotient_error_divided): one more u·|t̃| than
+/// E, so that R·(1 − u) ≥ E + u·|t̃| + 2^-1075 and fl(t̃ − R) ≤ t* ≤ fl(t̃ + R) (enclosure()'s
+/// argument). place() tests those two doubles, fl(t̃ ∓ R) against t_min and t_max, which then
+/// decide exactly, so one radius serves both, as in the planar identity path
+/// (certified_axis_crossing): rigid, similarity and affine certified/fast 1.38 →
 /// 1.33 in `rayform bench --primitive sphere` (two runs interleaved), the enclosures up to
 /// 0.1% wider. The caller takes the enclosure as [fl(t̃ − R), fl(t̃ + R)] (certified.hpp).
 RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, const SphereFilterConstants& k) {
@@ -259,22 +261,21 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, const SphereFilte
   // q > 0: near = c/q, far = q/a; q < 0: near = q/a, far = c/q (the exact roots keep this
   // order: the sign chosen for q, not b's, says which formula is the smaller root). The far
   // root's division only where the kernel does it, and a's test only where a divides.
-  // The quotients' bounds divide, as quotient_error_divided does (E_q has 4u·|q̃| and E_a
-  // 4u·ã), and are the enclosure's radius (above).
+  // The quotients' bounds divide (quotient_error_divided: E_q has 4u·|q̃| and E_a 4u·ã), and
+  // are the enclosure's radius (above).
   const auto radius = [](double t, double e_x, double y, double e_y) RAYFORM_INLINE_LAMBDA {
-    const double magnitude = std::abs(t);
-    return k_filter_safety * ((e_x + magnitude * e_y) * (2 / std::abs(y)) + 3 * k_filter_u * magnitude + k_filter_tiny);
+    return quotient_error_divided(t, e_x, y, e_y);
   };
   const bool positive = q > 0;
   if (!positive && !(a >= 2 * e_a)) return out;
   double t = positive ? c / q : q / a;
   double e = positive ? radius(t, e_c, q, e_q) : radius(t, e_q, a, e_a);
-  Placement placement = place_bracket(t - e, t + e, r);
+  Placement placement = place(t, e, r);
   if (placement == Placement::outside) {
     if (positive && !(a >= 2 * e_a)) return out;
     t = positive ? q / a : c / q;
     e = positive ? radius(t, e_q, a, e_a) : radius(t, e_c, q, e_q);
-    placement = place_bracket(t - e, t + e, r);
+    placement = place(t, e, r);
   }
   if (placement == Placement::undecided) return out;
   if (placement == Placement::outside) {
@@ -388,6 +389,13 @@ RAYFORM_INLINE StaticFilter planar_static_filter(const Ray& r, double ro, double
 /// Against two quotient_error calls and four finiteness tests per slab: 495 → 420 instructions
 /// per rigid box query (callgrind, a scratch loop), certified/fast 1.81–1.84 → 1.45–1.47 in
 /// `rayform bench --primitive box` (docs/performance.md).
+/// The bound is an enclosure radius too, R·(1 − u) ≥ E + u·|t̃| + 2^-1075 for the bound E derived
+/// above, as quotient_error_divided's is: B·|t̃| has 4u·S·|t̃| where E needs 3u·S·|t̃|, and the
+/// spare u·S·|t̃| holds u·|t̃| and the (1 − u) factors of R's five roundings (4u·S·|t̃|·6u is
+/// below u·|t̃|·2^-45), while C's S·tiny holds the 2^-1073 and the 2^-1075. So a slab crossing
+/// the cylinder or the cone answers is bracketed by fl(t̃ ∓ e). (The box's entry takes the
+/// largest bound over its axes, which need not be a radius for the crossing it answers with:
+/// it keeps enclosure().)
 struct SlabBound {
   double c, b;
   RAYFORM_INLINE double operator()(double t) const { return c + b * std::abs(t); }
@@ -508,8 +516,9 @@ RAYFORM_INLINE int decided_extreme(BoundedCrossing a, BoundedCrossing b, bool ta
 
 /// The kernel's quadratic_roots(ã, b̃, c̃, D̃) with a bound on each, for D̃ > E_D and |ã| ≥ 2E_a
 /// (the caller's checks), as the sphere's: √D̃ within E_s = E_D·(1 + u)/√D̃ + 2u·√D̃,
-/// q̃ = −(b̃ + σ√D̃) within E_q = E_b + E_s + 2u·|q̃| (|q̃| ≥ 2E_q keeps its sign), the roots q̃/ã
-/// and c̃/q̃ by quotient_error. Their order must be decided (their enclosures apart), as the
+/// q̃ = −(b̃ + σ√D̃) within E_q = E_b + E_s + 2u·|q̃| ≤ E_b + E_D·(1 + u)/√D̃ + 4u·|q̃| (|q̃| =
+/// fl(|b̃| + √D̃) ≥ √D̃; |q̃| ≥ 2E_q keeps its sign), the roots q̃/ã and c̃/q̃ by
+/// quotient_error_divided, whose bounds are their enclosures' radii. Their order must be decided (their enclosures apart), as the
 /// kernel orders them by value, and both finite. False otherwise, and for an infinite ã: the
 /// bounds hold for the computed doubles only where nothing overflowed, and ã = −∞ (an
 /// overflowed square) with a finite E_a makes q̃/ã = 0 with a bound of 2^-1040. The fuzz
@@ -523,9 +532,8 @@ RAYFORM_INLINE bool bounded_roots(double a, double b, double c, double discrimin
   const double root = std::sqrt(discriminant);
   const double q = -(b + std::copysign(root, b));
   // Divisions, not reciprocal_bound (as the sphere's; E_a has a term of u·|ã| or more, E_q
-  // 2u·|q̃|, and √D̃ = ∞ makes E_s ∞).
-  const double e_s = safety * (e_d * (1 + u) / root + 2 * u * root + tiny);
-  const double e_q = safety * (e_b + e_s + 2 * u * std::abs(q) + tiny);
+  // 4u·|q̃|, and √D̃ = ∞ makes it ∞). 3·2^-1040 for E_s's division and q̃'s subnormal roundings.
+  const double e_q = safety * (e_b + e_d * (safety * (1 + u)) / root + 4 * u * std::abs(q) + 3 * tiny);
   if (!(std::abs(q) >= 2 * e_q)) return false;
   const QuadraticRoots<double> roots = quadratic_roots(a, b, c, discriminant);
   const double r0 = q / a, r1 = c / q;
