@@ -305,6 +305,12 @@ TEST_CASE("Certified, exceeds decides b* > a* only when b − e_b > a + e_a exac
 }
 
 TEST_CASE("Certified, quotient_error and slab_bound hold for every object ray within the radii", "[certified]") {
+  // quotient_error_divided and slab_bound are enclosure radii as well (the sphere's, the
+  // cylinder's and the cone's filters bracket a hit by fl(t̃ − e) and fl(t̃ + e) without
+  // enclosure()): those two doubles must hold every exact crossing, which is checked here too.
+  // slab_bound's 4u·|t̃| cut to 2u passes the bound check below but fails this one (checked,
+  // 2026-12-24); quotient_error_divided's 3u·|t̃| fails it only at 0 (its bound has a spare u).
+  // (Its other use, the roots of a quadratic, takes bounds on c̃ and q̃ this test does not draw.)
   // The two bounds alone, against every exact quotient they stand for. The exact object ray is
   // any (o, v) with |o − õ| ≤ r_o and |v − ṽ| ≤ r_v, |ṽ| > 2r_v; a crossing (h − o)/v (h = ±1
   // for a slab, 0 for the plane) is monotone in o and, for each o, in v, so its extremes over
@@ -328,6 +334,18 @@ TEST_CASE("Certified, quotient_error and slab_bound hold for every object ray wi
     }
     return worst;
   };
+  // Whether fl(t − e) ≤ x* ≤ fl(t + e) for the crossing at every corner.
+  const auto brackets = [](double height, double o, double ro, double v, double rv, double t, double e) {
+    const exact::Rational lo = exact::rational(t - e), hi = exact::rational(t + e);
+    for (const double ds : {-1, 1}) {
+      for (const double dv : {-1, 1}) {
+        const exact::Rational numerator = exact::rational(height) - exact::rational(o) - ds * exact::rational(ro);
+        const exact::Rational crossing = numerator / (exact::rational(v) + dv * exact::rational(rv));
+        if (crossing < lo || crossing > hi) return false;
+      }
+    }
+    return true;
+  };
   long near_the_line = 0;
   for (int i = 0; i < 20000; ++i) {
     const double o = std::ldexp(mantissa(random), exponent(random)) * (i % 2 ? -1 : 1);
@@ -340,6 +358,9 @@ TEST_CASE("Certified, quotient_error and slab_bound hold for every object ray wi
     const double e_plane = detail::quotient_error(plane, ro, v, rv);
     const exact::Rational plane_worst = extreme(0, o, ro, v, rv, plane);
     REQUIRE(plane_worst <= exact::rational(e_plane));
+    const double e_divided = detail::quotient_error_divided(plane, ro, v, rv);
+    CAPTURE(e_divided);
+    REQUIRE(brackets(0, o, ro, v, rv, plane, e_divided));
     // The slab's two crossings fl(fl(±1 − õ)/ṽ), their bounds from slab_bound's shared terms.
     const detail::SlabBound bound = detail::slab_bound(v, ro, rv);
     for (const double height : {-1.0, 1.0}) {
@@ -348,6 +369,7 @@ TEST_CASE("Certified, quotient_error and slab_bound hold for every object ray wi
       CAPTURE(height, t, e);
       const exact::Rational worst = extreme(height, o, ro, v, rv, t);
       REQUIRE(worst <= exact::rational(e));
+      REQUIRE(brackets(height, o, ro, v, rv, t, e));
       if (worst * 8 > exact::rational(e)) ++near_the_line;
     }
   }
