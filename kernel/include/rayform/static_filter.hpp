@@ -41,7 +41,7 @@ RAYFORM_INLINE double reciprocal_bound(double x) {
 struct StaticFilter {
   enum class Outcome { undecided, miss, hit } outcome = Outcome::undecided;
   double t = 0;      ///< the fast kernel's t (a hit)
-  double error = 0;  ///< |t − t_exact| ≤ error (a hit); the sphere's is its enclosure's radius
+  double error = 0;  ///< |t − t_exact| ≤ error (a hit); the enclosure's radius for k_filter_radius shapes
   // Zeros by the components' constructor: with Eigen's Zero() expression GCC kept the default
   // constructor out of line, two calls in the cylinder's and cone's certified loops.
   Eigen::Vector3d point{0.0, 0.0, 0.0};   ///< the fast kernel's object point (a hit)
@@ -227,9 +227,10 @@ inline SphereFilterConstants sphere_translation_constants() {
 /// E, so that R·(1 − u) ≥ E + u·|t̃| + 2^-1075 and fl(t̃ − R) ≤ t* ≤ fl(t̃ + R) (enclosure()'s
 /// argument). place() tests those two doubles, fl(t̃ ∓ R) against t_min and t_max, which then
 /// decide exactly, so one radius serves both, as in the planar identity path
-/// (certified_axis_crossing): rigid, similarity and affine certified/fast 1.38 →
-/// 1.33 in `rayform bench --primitive sphere` (two runs interleaved), the enclosures up to
-/// 0.1% wider. The caller takes the enclosure as [fl(t̃ − R), fl(t̃ + R)] (certified.hpp).
+/// (certified_axis_crossing): rigid, similarity and affine certified/fast 1.37–1.38 → 1.33–1.34
+/// in `rayform bench --primitive sphere` (three rounds interleaved), and 1.28–1.30 with E_s
+/// inside E_q (above); the enclosures up to 0.1% wider. The caller takes the enclosure as
+/// [fl(t̃ − R), fl(t̃ + R)] (certified.hpp).
 RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, const SphereFilterConstants& k) {
   using Outcome = StaticFilter::Outcome;
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
@@ -518,11 +519,11 @@ RAYFORM_INLINE int decided_extreme(BoundedCrossing a, BoundedCrossing b, bool ta
 /// (the caller's checks), as the sphere's: √D̃ within E_s = E_D·(1 + u)/√D̃ + 2u·√D̃,
 /// q̃ = −(b̃ + σ√D̃) within E_q = E_b + E_s + 2u·|q̃| ≤ E_b + E_D·(1 + u)/√D̃ + 4u·|q̃| (|q̃| =
 /// fl(|b̃| + √D̃) ≥ √D̃; |q̃| ≥ 2E_q keeps its sign), the roots q̃/ã and c̃/q̃ by
-/// quotient_error_divided, whose bounds are their enclosures' radii. Their order must be decided (their enclosures apart), as the
-/// kernel orders them by value, and both finite. False otherwise, and for an infinite ã: the
-/// bounds hold for the computed doubles only where nothing overflowed, and ã = −∞ (an
-/// overflowed square) with a finite E_a makes q̃/ã = 0 with a bound of 2^-1040. The fuzz
-/// target's cone (fuzz/corpus/kernel/cone-apex-overflowed-a): a ray from 1.7e-77 off the apex
+/// quotient_error_divided, whose bounds are their enclosures' radii. Their order must be
+/// decided (their enclosures apart), as the kernel orders them by value, and both finite.
+/// False otherwise, and for an infinite ã: the bounds hold for the computed doubles only where
+/// nothing overflowed, and ã = −∞ (an overflowed square) with a finite E_a makes q̃/ã = 0 with
+/// a bound of 2^-1040. The fuzz target's cone (fuzz/corpus/kernel/cone-apex-overflowed-a): a ray from 1.7e-77 off the apex
 /// along −z at 2.7e154, whose ṽ_w² = (1.3407807929942597e154)² rounds to ∞ while its 1-norm
 /// bound 4u·n_v·n_v, evaluated left to right, stays finite; the filter decided the base at
 /// t = 7.5e-155 where the exact hit is the side at 1.3e-231.
