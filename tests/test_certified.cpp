@@ -50,8 +50,10 @@ void check_filter_case(const cases::Case& c, bool benign, FilterCounts& n) {
     return;
   }
   ++n.hits;
-  REQUIRE(f.t - f.error <= exact.hit->t_floor);
-  REQUIRE(f.t + f.error >= exact.hit->t_ceil);
+  // The enclosure the certified query returns for this hit.
+  const detail::Enclosure enclosed = detail::filter_enclosure<Shape>(f);
+  REQUIRE(enclosed.lo <= exact.hit->t_floor);
+  REQUIRE(enclosed.hi >= exact.hit->t_ceil);
   const std::optional<Hit> fast = intersect(Instance{shape, m}, c.ray);
   REQUIRE(fast.has_value());
   REQUIRE(fast->t == f.t);
@@ -435,9 +437,10 @@ TEST_CASE("Certified, the sphere's filter holds for every object ray within the 
   // others. Every exact ray (o, v) with |o_i − õ_i| ≤ r_o, |v_i − ṽ_i| ≤ r_v
   // must get the decided answer, in rationals at the 64 corners of that box and 8 points drawn
   // inside it: a miss needs a − |o × v|² < 0, a hit ≥ 0 and the smaller root of f(t) = a·t² +
-  // 2(o·v)·t + c inside [t̃ − E, t̃ + E] (lo ≤ t₁ iff lo is left of the vertex with f(lo) ≥ 0;
-  // t₁ ≤ hi iff hi is right of it or f(hi) ≤ 0). docs/accuracy.md lists which of the
-  // constants' terms it catches when dropped (checked by breaking each).
+  // 2(o·v)·t + c inside the query's enclosure [lo, hi] = [fl(t̃ − R), fl(t̃ + R)] (lo ≤ t₁ iff
+  // lo is left of the vertex with f(lo) ≥ 0; t₁ ≤ hi iff hi is right of it or f(hi) ≤ 0).
+  // docs/accuracy.md lists which of the constants' terms it catches when dropped (checked by
+  // breaking each).
   std::mt19937_64 random(20261224);
   std::uniform_real_distribution<double> unit(-1, 1), along(1.5, 30), near(0, 1.5), through(0, 0.9);
   std::uniform_int_distribution<int> graze_exponent(1, 50), relative(10, 55), scale(-20, 20);
@@ -467,8 +470,9 @@ TEST_CASE("Certified, the sphere's filter holds for every object ray within the 
     const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
     ++(hit ? hits : misses);
     CAPTURE(i, o.transpose(), v.transpose(), ro, rv, hit, f.t, f.error);
-    const exact::Rational lo = exact::rational(f.t) - exact::rational(f.error);
-    const exact::Rational hi = exact::rational(f.t) + exact::rational(f.error);
+    // The enclosure the certified query returns, [fl(t̃ − R), fl(t̃ + R)].
+    const detail::Enclosure enclosed = detail::filter_enclosure<Sphere>(f);
+    const exact::Rational lo = exact::rational(enclosed.lo), hi = exact::rational(enclosed.hi);
     const auto check = [&](const exact::Rational (&eo)[3], const exact::Rational (&ev)[3]) {
       const exact::Rational a = ev[0] * ev[0] + ev[1] * ev[1] + ev[2] * ev[2];
       const exact::Rational ov = eo[0] * ev[0] + eo[1] * ev[1] + eo[2] * ev[2];
@@ -588,7 +592,8 @@ TEST_CASE("Certified, the sphere's, the cylinder's and the cone's filters under 
     if (f.outcome == detail::StaticFilter::Outcome::undecided) return;
     const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
     ++(hit ? hits : misses);
-    const detail::Enclosure enclosed = detail::enclosure(f.t, f.error);
+    // The enclosure the certified query returns for this hit.
+    const detail::Enclosure enclosed = detail::filter_enclosure<std::decay_t<decltype(shape)>>(f);
     CAPTURE(r.origin.transpose(), r.direction.transpose(), r.t_min, r.t_max, hit, f.t, f.error);
     for (int point = 0; point < 12; ++point) {
       exact::ExactRay exact_ray;

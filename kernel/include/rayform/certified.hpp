@@ -50,13 +50,24 @@ struct ObjectRayBound {
 /// product with ‖E‖∞'s interval [0, e] is NaN: found by the fuzz target) or a bound comes out
 /// infinite, the bound is invalid and every query goes exact (object_ray_bound, below).
 namespace detail {
+/// ‖x‖∞ of a vector, and ‖A‖∞ (the largest row sum of |a_ij|) of a 3x3 matrix, as intervals
+/// whose upper ends bound them.
+inline Interval inf_norm(const Eigen::Vector3d& x) { return Interval(x.cwiseAbs().maxCoeff()); }
+inline Interval inf_norm(const Eigen::Matrix3d& a) {
+  Interval norm(0);
+  for (int i = 0; i < 3; ++i) {
+    Interval row(0);
+    for (int j = 0; j < 3; ++j) row += Interval(std::abs(a(i, j)));
+    norm = Interval(0, std::max(norm.hi, row.hi));
+  }
+  return norm;
+}
 inline ObjectRayBound object_ray_bound_in_intervals(const Transform& m) {
   ObjectRayBound bound;
   const Eigen::Matrix4d& f = m.world_from_object();
   const Eigen::Matrix4d& g = m.object_from_world();
-  const auto inf_norm = [](const Eigen::Vector3d& v) { return Interval(v.cwiseAbs().maxCoeff()); };
   const Interval u(0x1p-53);
-  const Interval x_c = inf_norm(g.topRightCorner<3, 1>());
+  const Interval x_c = inf_norm(Eigen::Vector3d(g.topRightCorner<3, 1>()));
   if (m.kind() == TransformKind::identity) return bound;
   if (m.kind() == TransformKind::translation) {
     Interval gap(0);  // |x_c + c|: zero when the inverse holds −c exactly
@@ -65,18 +76,17 @@ inline ObjectRayBound object_ray_bound_in_intervals(const Transform& m) {
     bound.origin_offset = (Interval(2) * u * x_c + gap).hi;
     return bound;
   }
-  Interval e_norm(0), x_norm(0), offset(0);
+  const Interval x_norm = inf_norm(Eigen::Matrix3d(g.topLeftCorner<3, 3>()));
+  Interval e_norm(0), offset(0);
   for (int i = 0; i < 3; ++i) {
-    Interval e_row(0), x_row(0), residual(g(i, 3));
+    Interval e_row(0), residual(g(i, 3));
     for (int k = 0; k < 3; ++k) {
       Interval e(i == k ? 1.0 : 0.0);
       for (int j = 0; j < 3; ++j) e -= Interval(f(i, j)) * Interval(g(j, k));
       e_row += abs(e);
-      x_row += Interval(std::abs(g(i, k)));
       residual += Interval(g(i, k)) * Interval(f(k, 3));
     }
     e_norm = Interval(0, std::max(e_norm.hi, e_row.hi));
-    x_norm = Interval(0, std::max(x_norm.hi, x_row.hi));
     offset = Interval(0, std::max(offset.hi, abs(residual).hi));
   }
   if (!(e_norm.hi < 1)) {
@@ -85,7 +95,8 @@ inline ObjectRayBound object_ray_bound_in_intervals(const Transform& m) {
   }
   const Interval eta = e_norm * x_norm / (Interval(1) - Interval(e_norm.hi));
   bound.origin_scale = (Interval(5) * u * x_norm + eta).hi;
-  bound.origin_offset = (Interval(5) * u * x_c + offset + eta * inf_norm(f.topRightCorner<3, 1>())).hi;
+  const Interval c_norm = inf_norm(Eigen::Vector3d(f.topRightCorner<3, 1>()));
+  bound.origin_offset = (Interval(5) * u * x_c + offset + eta * c_norm).hi;
   bound.direction_scale = (Interval(4) * u * x_norm + eta).hi;
   return bound;
 }
@@ -208,7 +219,8 @@ using FaceNormals =
 /// The sphere's static-filter constants (detail::SphereFilterConstants); nothing for other shapes.
 struct NoFilterConstants {};
 template <class Shape>
-using FilterConstants = std::conditional_t<std::is_same_v<Shape, Sphere>, detail::SphereFilterConstants, NoFilterConstants>;
+using FilterConstants =
+    std::conditional_t<std::is_same_v<Shape, Sphere>, detail::SphereFilterConstants, NoFilterConstants>;
 template <class Shape>
 struct CertifiedInstance {
   Instance<Shape> instance;
@@ -232,13 +244,8 @@ struct RelativeRayBound {
 };
 inline std::optional<RelativeRayBound> relative_ray_bound(const Transform& m, const ObjectRayBound& bound) {
   const Eigen::Matrix4d& f = m.world_from_object();
-  Interval norm_a(0), norm_c(0);
-  for (int i = 0; i < 3; ++i) {
-    Interval row(0);
-    for (int j = 0; j < 3; ++j) row += Interval(std::abs(f(i, j)));
-    norm_a = Interval(0, std::max(norm_a.hi, row.hi));
-    norm_c = Interval(0, std::max(norm_c.hi, std::abs(f(i, 3))));
-  }
+  const Interval norm_a = inf_norm(Eigen::Matrix3d(f.topLeftCorner<3, 3>()));
+  const Interval norm_c = inf_norm(Eigen::Vector3d(f.topRightCorner<3, 1>()));
   const Interval gamma_o = Interval(bound.origin_scale) * norm_a, gamma_v = Interval(bound.direction_scale) * norm_a;
   if (!(gamma_o.hi < 0.5 && gamma_v.hi < 0.5)) return std::nullopt;
   const Interval rest_o = Interval(1) - Interval(gamma_o.hi), rest_v = Interval(1) - Interval(gamma_v.hi);
@@ -332,7 +339,18 @@ template <class Shape>
 /// (quotient_error_divided, slab_bound): the hit's enclosure is [fl(t̃ − e), fl(t̃ + e)], with
 /// no second radius (enclosure()). The others' take enclosure().
 template <class Shape>
-inline constexpr bool k_filter_radius = std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Cylinder> || std::is_same_v<Shape, Cone>;
+inline constexpr bool k_filter_radius =
+    std::is_same_v<Shape, Sphere> || std::is_same_v<Shape, Cylinder> || std::is_same_v<Shape, Cone>;
+/// The enclosure of a static filter's decided hit, as the certified query returns it.
+template <class Shape>
+RAYFORM_INLINE Enclosure filter_enclosure(const StaticFilter& f) {
+  if constexpr (k_filter_radius<Shape>) {
+    return {f.t - f.error, f.t + f.error};
+  } else {
+    return enclosure(f.t, f.error);
+  }
+}
+
 /// certified_by_balls behind a call GCC is told is cold, for every shape but the cone. A cold
 /// callee makes GCC treat the static filter's undecided branch as unlikely in the inlined
 /// query, and lay out and allocate the query around that. Measured on 2026-12-20 in three
@@ -571,15 +589,9 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
     CertifiedAnswer answer;
     if (f.outcome == detail::StaticFilter::Outcome::miss) return answer;
     if (f.outcome == detail::StaticFilter::Outcome::hit) {
-      if constexpr (detail::k_filter_radius<Shape>) {
-        // The bound is the enclosure's radius already (quotient_error_divided, slab_bound).
-        answer.t_lo = f.t - f.error;
-        answer.t_hi = f.t + f.error;
-      } else {
-        const detail::Enclosure enclosed = detail::enclosure(f.t, f.error);
-        answer.t_lo = enclosed.lo;
-        answer.t_hi = enclosed.hi;
-      }
+      const detail::Enclosure enclosed = detail::filter_enclosure<Shape>(f);
+      answer.t_lo = enclosed.lo;
+      answer.t_hi = enclosed.hi;
       // A face's world normal is the prepared one (certify): +z's for the plane and the disk,
       // ±1 times e_axis's for the box, whose object normal is ±e_axis exactly. Other shapes
       // call normal_to_world: forced inline for every shape, the cone's rigid query went from

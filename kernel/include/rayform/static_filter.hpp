@@ -211,8 +211,8 @@ inline SphereFilterConstants sphere_translation_constants() {
 /// own ã, |b̃|, ‖ṽ‖₁, ‖õ‖₁ and õõ: the same operations under every transform, where the
 /// bounds took the prepared radii and twenty operations of input parts a ray until 2026-12-24
 /// (`rayform bench --primitive sphere`: rigid, similarity and affine 20.1–20.2 → 17.2–17.3
-/// ns, fast 12.6). A translation's constants carry its one rounded addition instead, an origin within
-/// u·|õ_i| of the exact one in each component (sphere_translation_constants). The roundings
+/// ns, fast 12.6). A translation's constants carry its one rounded addition instead, an
+/// origin within u·|õ_i| of the exact one in each component (sphere_translation_constants). The roundings
 /// in the subnormal range (absolute, at most 2^-1075 each) get 2^-1040 in E_D, E_a and t's
 /// bound, and 3·2^-1040 in E_q for E_b's, E_s's and q̃'s; E_c's are inside c_one, which is at
 /// least 5u·(1 + 2^-45), 2^-96 beyond the 5u it covers. The constants carry the safety factor
@@ -523,10 +523,10 @@ RAYFORM_INLINE int decided_extreme(BoundedCrossing a, BoundedCrossing b, bool ta
 /// decided (their enclosures apart), as the kernel orders them by value, and both finite.
 /// False otherwise, and for an infinite ã: the bounds hold for the computed doubles only where
 /// nothing overflowed, and ã = −∞ (an overflowed square) with a finite E_a makes q̃/ã = 0 with
-/// a bound of 2^-1040. The fuzz target's cone (fuzz/corpus/kernel/cone-apex-overflowed-a): a ray from 1.7e-77 off the apex
-/// along −z at 2.7e154, whose ṽ_w² = (1.3407807929942597e154)² rounds to ∞ while its 1-norm
-/// bound 4u·n_v·n_v, evaluated left to right, stays finite; the filter decided the base at
-/// t = 7.5e-155 where the exact hit is the side at 1.3e-231.
+/// a bound of 2^-1040. The fuzz target's cone (fuzz/corpus/kernel/cone-apex-overflowed-a): a
+/// ray from 1.7e-77 off the apex along −z at 2.7e154, whose ṽ_w² = (1.3407807929942597e154)²
+/// rounds to ∞ while its 1-norm bound 4u·n_v·n_v, evaluated left to right, stays finite; the
+/// filter decided the base at t = 7.5e-155 where the exact hit is the side at 1.3e-231.
 RAYFORM_INLINE bool bounded_roots(double a, double b, double c, double discriminant, double e_a, double e_b,
                                   double e_c, double e_d, BoundedCrossing& near, BoundedCrossing& far) {
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
