@@ -306,6 +306,65 @@ TEST_CASE("Certified, exceeds decides b* > a* only when b − e_b > a + e_a exac
   CHECK_FALSE(detail::exceeds(std::numeric_limits<double>::quiet_NaN(), 0, 0, 0));
 }
 
+TEST_CASE("Certified, span_filter answers with a part only when the exact order of its candidates is known",
+          "[certified]") {
+  // Hand-made crossings with bounds, so that each case is decided or not by construction: the
+  // kernel's own comparison picks an end's part (side or plane), and the answer stands only
+  // when the two candidates' enclosures are apart. Rounding errors of real rays are far inside
+  // their bounds, so the suites rarely reach a pair whose enclosures overlap while the filter
+  // would decide; taking the kernel's part without its bounds' test passes them but fails here.
+  using detail::BoundedCrossing, detail::SlabSpan, detail::SpanOutcome, detail::StaticFilter;
+  const Eigen::Vector3d side_normal_value(1, 0, 0);
+  const auto side_normal = [&](const Eigen::Vector3d&) { return side_normal_value; };
+  const auto run = [&](BoundedCrossing side_in, BoundedCrossing side_out, BoundedCrossing plane_in,
+                       BoundedCrossing plane_out, double t_min) {
+    const Ray r{Eigen::Vector3d(0.5, 0, 3), Eigen::Vector3d(0, 0, -1), t_min};
+    SlabSpan slab;
+    slab.outcome = SpanOutcome::found;
+    slab.in = plane_in;
+    slab.out = plane_out;
+    slab.in_height = 1;  // the ray goes down: it enters through z = 1
+    return detail::span_filter(r, side_in, side_out, slab, true, side_normal);
+  };
+  const BoundedCrossing far_out{9, 0.01};
+  // The side enters: the kernel's order (2 > 1.9), and their enclosures apart (0.1 > 0.02).
+  StaticFilter f = run({2, 0.01}, {4, 0.01}, {1.9, 0.01}, far_out, 0);
+  REQUIRE(f.outcome == StaticFilter::Outcome::hit);
+  CHECK(f.t == 2);
+  CHECK(f.error == 0.01);
+  CHECK(f.normal == side_normal_value);
+  // The same order, but within the bounds (0.005 < 0.02): either may be the exact entry.
+  CHECK(run({2, 0.01}, {4, 0.01}, {1.995, 0.01}, far_out, 0).outcome == StaticFilter::Outcome::undecided);
+  // The plane enters, apart and then within the bounds.
+  f = run({1.9, 0.01}, {4, 0.01}, {2, 0.03}, far_out, 0);
+  REQUIRE(f.outcome == StaticFilter::Outcome::hit);
+  CHECK(f.t == 2);
+  CHECK(f.error == 0.03);
+  CHECK(f.normal == Eigen::Vector3d(0, 0, 1));
+  CHECK(f.point == Eigen::Vector3d(0.5, 0, 1));
+  CHECK(run({1.995, 0.01}, {4, 0.01}, {2, 0.01}, far_out, 0).outcome == StaticFilter::Outcome::undecided);
+  // A ray from inside (t_min past the entry) answers with the exit: the side leaves first,
+  // apart from the plane's exit and then within its bound.
+  f = run({2, 0.01}, {4, 0.01}, {1.9, 0.01}, {5, 0.01}, 3);
+  REQUIRE(f.outcome == StaticFilter::Outcome::hit);
+  CHECK(f.t == 4);
+  CHECK(f.normal == side_normal_value);
+  CHECK(run({2, 0.01}, {4, 0.01}, {1.9, 0.01}, {4.005, 0.01}, 3).outcome == StaticFilter::Outcome::undecided);
+  // The plane leaves first (z = −1, the other plane): its normal is −z.
+  f = run({2, 0.01}, {5, 0.01}, {1.9, 0.01}, {4, 0.01}, 3);
+  REQUIRE(f.outcome == StaticFilter::Outcome::hit);
+  CHECK(f.t == 4);
+  CHECK(f.normal == Eigen::Vector3d(0, 0, -1));
+  // The entry past the exit by more than their bounds: a miss, whichever parts they are;
+  // within their bounds: undecided.
+  CHECK(run({6, 0.01}, {8, 0.01}, {1.9, 0.01}, {4, 0.01}, 0).outcome == StaticFilter::Outcome::miss);
+  CHECK(run({4.01, 0.01}, {8, 0.01}, {1.9, 0.01}, {4, 0.01}, 0).outcome == StaticFilter::Outcome::undecided);
+  // An entry whose part is not known still decides a miss, with the larger of its two bounds:
+  // 6 − 4 > 0.02, but not > 2.51 when the plane's bound is 2.5.
+  CHECK(run({6, 0.01}, {8, 0.01}, {5.995, 0.01}, {4, 0.01}, 0).outcome == StaticFilter::Outcome::miss);
+  CHECK(run({6, 0.01}, {8, 0.01}, {5.995, 2.5}, {4, 0.01}, 0).outcome == StaticFilter::Outcome::undecided);
+}
+
 TEST_CASE("Certified, quotient_error and slab_bound hold for every object ray within the radii", "[certified]") {
   // quotient_error_divided and slab_bound are enclosure radii as well (the sphere's, the
   // cylinder's and the cone's filters bracket a hit by fl(t̃ − e) and fl(t̃ + e) without

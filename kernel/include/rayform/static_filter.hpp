@@ -507,14 +507,6 @@ struct BoundedCrossing {
   double t = 0, e = 0;
 };
 
-/// Of two crossings a and b, which one the exact max(a*, b*) (take_max) or min(a*, b*) is: 0
-/// for a, 1 for b, −1 when their enclosures overlap and the exact order is not known.
-RAYFORM_INLINE int decided_extreme(BoundedCrossing a, BoundedCrossing b, bool take_max) {
-  if (exceeds(a.t, a.e, b.t, b.e)) return take_max ? 0 : 1;  // a* > b*
-  if (exceeds(b.t, b.e, a.t, a.e)) return take_max ? 1 : 0;  // b* > a*
-  return -1;
-}
-
 /// The kernel's quadratic_roots(ã, b̃, c̃, D̃) with a bound on each, for D̃ > E_D and |ã| ≥ 2E_a
 /// (the caller's checks), as the sphere's: √D̃ within E_s = E_D·(1 + u)/√D̃ + 2u·√D̃,
 /// q̃ = −(b̃ + σ√D̃) within E_q = E_b + E_s + 2u·|q̃| ≤ E_b + E_D·(1 + u)/√D̃ + 4u·|q̃| (|q̃| =
@@ -596,10 +588,12 @@ RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
 /// surface crossings: entry = max(side_in*, slab_in*) and exit = min(side_out*, slab_out*),
 /// when entry < exit (a side root outside the slab, or a plane crossing outside the side's
 /// interval, is not on the surface: the kernels' height and in-disk tests say the same).
-/// - An end's part (side or plane) is decided when its two candidates' enclosures are apart,
-///   and the end is then that candidate with its own bound; otherwise the larger (smaller) of
-///   the two with the larger bound (|max a_i − max b_i| ≤ max |a_i − b_i|), good for deciding
-///   emptiness but not for a hit.
+/// - An end's part (side or plane) is the one the kernel's own comparison of the two
+///   candidates' t̃ picks; it is decided when the exact order is the same (`exceeds` on their
+///   bounds), and the end is then that candidate with its own bound; otherwise the larger
+///   (smaller) t̃ with the larger bound (|max a_i − max b_i| ≤ max |a_i − b_i|), good for
+///   deciding emptiness but not for a hit. (No NaN reaches here: bounded_roots and slab_span
+///   give finite crossings with finite bounds, or ±∞ with 0 for none.)
 /// - The entry above the exit by more than their bounds is a decided miss; otherwise they must
 ///   be apart by more than their bounds (not near a rim), and then the entry is the hit if it
 ///   is placed inside (t_min, t_max), else the exit if that is, else it is a miss: the nearest
@@ -608,32 +602,38 @@ RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
 ///   is one (the cylinder's cap; the cone's apex plane meets its solid in one point only).
 /// The hit is the kernel's: t̃ the double it computes for that part (QuadraticRoots,
 /// plane_crossing), its point (at, point_on_plane) and its object normal (`side_normal(p)`,
-/// or ±z). ByDifference: the ends compared by `exceeds`, else by outward steps (the same
-/// decisions up to equality). Measured in rayform bench, pinned, two rounds of three builds
-/// interleaved (certified/fast): by difference the cone's rigid, similarity and affine rows
-/// were 1.84–1.91 against 2.25–2.32 by steps, and the cylinder's 1.91–1.94 against 1.60–1.65,
-/// their identity and translation rows within 0.06: GCC lays the two out differently, not
-/// traced further. So the cone compares by difference and the cylinder by steps.
-template <bool ByDifference, class SideNormal>
+/// or ±z). The ends are compared by `exceeds`. The cylinder compared them by outward steps
+/// (down, up: the same decisions up to equality) until 2026-12-24, when GCC had laid it out
+/// faster that way; by difference it is now 0.5–0.7 ns faster per row (`rayform bench
+/// --primitive cylinder --seconds 1`, three rounds interleaved with the build before). Taking
+/// each part from the kernel's comparison, with the bounds' test after it, made each cylinder
+/// row 1.3–1.5 ns faster again (certified/fast 1.41–1.60 → 1.36–1.52 in three such rounds), the
+/// cone's within noise: the branch on the part, which benign hits take at random, no longer
+/// waits for the bounds. Before, decided_extreme tested the two orders by `exceeds` first.
+template <class SideNormal>
 RAYFORM_INLINE StaticFilter span_filter(const Ray& r, BoundedCrossing side_in, BoundedCrossing side_out,
                                         const SlabSpan& slab, bool top, SideNormal side_normal) {
   using Outcome = StaticFilter::Outcome;
   StaticFilter out;
-  // An end's part: 0 the side, 1 the plane, −1 not known.
-  const int in_part = decided_extreme(side_in, slab.in, true);
-  const int out_part = decided_extreme(side_out, slab.out, false);
-  const auto end = [](int part, BoundedCrossing side, BoundedCrossing plane, double t) RAYFORM_INLINE_LAMBDA {
-    return part == 0 ? side : part == 1 ? plane : BoundedCrossing{t, std::max(side.e, plane.e)};
+  // Each end's part as the kernel's own comparison of the two candidates picks it (benign rays
+  // take either at random, so the branches on it mispredict: they wait for the crossings only,
+  // not for their bounds), and whether the exact order is that one (`exceeds`, rarely false).
+  // Not known, the end is the larger (smaller) t with the larger bound.
+  const bool side_enters = side_in.t > slab.in.t, side_leaves = side_out.t < slab.out.t;
+  const auto end = [](bool side_chosen, BoundedCrossing side, BoundedCrossing plane, bool take_max,
+                       bool& known) RAYFORM_INLINE_LAMBDA {
+    BoundedCrossing chosen = side_chosen ? side : plane;
+    const BoundedCrossing other = side_chosen ? plane : side;
+    known = take_max ? exceeds(chosen.t, chosen.e, other.t, other.e) : exceeds(other.t, other.e, chosen.t, chosen.e);
+    if (!known) chosen.e = std::max(side.e, plane.e);
+    return chosen;
   };
-  const BoundedCrossing entry = end(in_part, side_in, slab.in, std::max(side_in.t, slab.in.t));
-  const BoundedCrossing exit = end(out_part, side_out, slab.out, std::min(side_out.t, slab.out.t));
+  bool in_known = false, out_known = false;
+  const BoundedCrossing entry = end(side_enters, side_in, slab.in, true, in_known);
+  const BoundedCrossing exit = end(side_leaves, side_out, slab.out, false, out_known);
   // Whether high* > low* is decided.
   const auto above = [](BoundedCrossing high, BoundedCrossing low) RAYFORM_INLINE_LAMBDA {
-    if constexpr (ByDifference) {
-      return exceeds(high.t, high.e, low.t, low.e);
-    } else {
-      return down(high.t - high.e) > up(low.t + low.e);
-    }
+    return exceeds(high.t, high.e, low.t, low.e);
   };
   if (above(entry, exit)) {
     out.outcome = Outcome::miss;  // the exact line misses the closed solid
@@ -641,12 +641,13 @@ RAYFORM_INLINE StaticFilter span_filter(const Ray& r, BoundedCrossing side_in, B
   }
   if (!above(exit, entry)) return out;  // near a rim or the apex
   BoundedCrossing hit = entry;
-  int part = in_part;
+  bool known = in_known, side = side_enters;
   double height = slab.in_height;
   Placement placement = place(entry.t, entry.e, r);
   if (placement == Placement::outside) {
     hit = exit;
-    part = out_part;
+    known = out_known;
+    side = side_leaves;
     height = -slab.in_height;
     placement = place(exit.t, exit.e, r);
   }
@@ -656,11 +657,11 @@ RAYFORM_INLINE StaticFilter span_filter(const Ray& r, BoundedCrossing side_in, B
   }
   // (The cone's apex plane as the answer would contradict D* > 0, which keeps the line off the
   // apex; the test is a guard, not a case the bounds produce.)
-  if (placement == Placement::undecided || part < 0 || (part == 1 && height > 0 && !top)) return out;
+  if (placement == Placement::undecided || !known || (!side && height > 0 && !top)) return out;
   out.outcome = Outcome::hit;
   out.t = hit.t;
   out.error = hit.e;
-  if (part == 0) {
+  if (side) {
     out.point = at(r, hit.t);
     out.normal = side_normal(out.point);
   } else {
@@ -741,7 +742,7 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   const auto side_normal = [&r](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA {
     return nonzero_normal(Eigen::Vector3d(p.x(), p.y(), 0), r.direction);  // as Cylinder::intersect
   };
-  return span_filter<false>(r, side_in, side_out, slab, true, side_normal);
+  return span_filter(r, side_in, side_out, slab, true, side_normal);
 }
 
 /// The cone's static filter: the solid x² + y² ≤ w² (w = (1 − z)/2) cut by the slab
@@ -817,7 +818,7 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
     }
   }
   const auto side_normal = [](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA { return Cone::side_normal(p); };
-  return span_filter<true>(r, side_in, side_out, slab, false, side_normal);
+  return span_filter(r, side_in, side_out, slab, false, side_normal);
 }
 
 /// The mesh's static filter, on the fast kernel's own arithmetic (Mesh::nearest_face: the
