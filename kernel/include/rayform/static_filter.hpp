@@ -725,8 +725,12 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
     }
     if (!(c < -e_c)) return out;  // on or near the side: undecided
   } else {
-    if (discriminant < -e_d) {
-      out.outcome = Outcome::miss;
+    // The kernel's own sign of D̃ first, then E_D's test: a benign miss passes outside the
+    // infinite cylinder or through it beyond the caps at random, so this branch mispredicts,
+    // and it waits for D̃ alone (span_filter's reason). Identity and translation rows 1.6–1.8
+    // ns faster in rayform bench (certified/fast 1.52 → 1.40), the others within noise.
+    if (discriminant < 0) {
+      if (discriminant < -e_d) out.outcome = Outcome::miss;
       return out;
     }
     if (!(discriminant > e_d) || !(a >= 2 * e_a)) return out;  // tangency, or a* near 0
@@ -786,8 +790,11 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
   const double d_o = 2 * ro3, d_v = 2 * rv3, n_ov = n_o * n_v;
   const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
   const double e_d = safety * (3 * (2 * n_ov + dw) * dw + 24 * u * n_ov * n_ov + tiny);
-  if (discriminant < -e_d) {
-    out.outcome = Outcome::miss;
+  // The kernel's own sign of D̃ first, as the cylinder's (a benign miss may cross the
+  // infinite double cone or not): every certified row 0.6–1.0 ns faster in rayform bench,
+  // but the fast ones moved by 0.4–0.5 ns in the same runs, so certified/fast within noise.
+  if (discriminant < 0) {
+    if (discriminant < -e_d) out.outcome = Outcome::miss;
     return out;
   }
   if (!(discriminant > e_d)) return out;  // tangency (or NaN): undecided
