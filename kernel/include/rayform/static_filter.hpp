@@ -610,6 +610,9 @@ RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
 /// row 1.3–1.5 ns faster again (certified/fast 1.41–1.60 → 1.36–1.52 in three such rounds), the
 /// cone's within noise: the branch on the part, which benign hits take at random, no longer
 /// waits for the bounds. Before, decided_extreme tested the two orders by `exceeds` first.
+/// (The order's test as one comparison of |t̃_side − t̃_plane|, rather than `exceeds` on the
+/// chosen pair: rigid, similarity and affine 0.4–0.5 ns faster, identity and translation 0.8
+/// ns slower, in three interleaved rounds; kept as the simpler code.)
 template <class SideNormal>
 RAYFORM_INLINE StaticFilter span_filter(const Ray& r, BoundedCrossing side_in, BoundedCrossing side_out,
                                         const SlabSpan& slab, bool top, SideNormal side_normal) {
@@ -620,17 +623,17 @@ RAYFORM_INLINE StaticFilter span_filter(const Ray& r, BoundedCrossing side_in, B
   // not for their bounds), and whether the exact order is that one (`exceeds`, rarely false).
   // Not known, the end is the larger (smaller) t with the larger bound.
   const bool side_enters = side_in.t > slab.in.t, side_leaves = side_out.t < slab.out.t;
-  const auto end = [](bool side_chosen, BoundedCrossing side, BoundedCrossing plane, bool take_max,
-                       bool& known) RAYFORM_INLINE_LAMBDA {
+  // The exact order is the computed one when |t̃_side − t̃_plane| > e_side + e_plane: exceeds
+  // for whichever is larger, as fl(a − b) = −fl(b − a) (equal t̃'s give 0, not known).
+  const auto end = [](bool side_chosen, BoundedCrossing side, BoundedCrossing plane, bool& known) RAYFORM_INLINE_LAMBDA {
     BoundedCrossing chosen = side_chosen ? side : plane;
-    const BoundedCrossing other = side_chosen ? plane : side;
-    known = take_max ? exceeds(chosen.t, chosen.e, other.t, other.e) : exceeds(other.t, other.e, chosen.t, chosen.e);
+    known = std::abs(side.t - plane.t) > side.e + plane.e;
     if (!known) chosen.e = std::max(side.e, plane.e);
     return chosen;
   };
   bool in_known = false, out_known = false;
-  const BoundedCrossing entry = end(side_enters, side_in, slab.in, true, in_known);
-  const BoundedCrossing exit = end(side_leaves, side_out, slab.out, false, out_known);
+  const BoundedCrossing entry = end(side_enters, side_in, slab.in, in_known);
+  const BoundedCrossing exit = end(side_leaves, side_out, slab.out, out_known);
   // Whether high* > low* is decided.
   const auto above = [](BoundedCrossing high, BoundedCrossing low) RAYFORM_INLINE_LAMBDA {
     return exceeds(high.t, high.e, low.t, low.e);
