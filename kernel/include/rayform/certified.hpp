@@ -203,18 +203,22 @@ Eigen::Vector3d part_normal(const Shape& shape, int part, const Eigen::Vector3d&
 
 /// An instance prepared for certified queries: the object-ray bound of its transform is
 /// computed once, here, rather than per ray, and so are the world normals of the faces of a
-/// plane, a disk and a box (`face_normal`: detail::normal_to_world_inline(M, e_i) for the
-/// plane's and the disk's e_z and the box's e_x, e_y, e_z, the normal of every face hit a
-/// static filter decides, the same bits as forming it on each hit; −e_i's is the negation, bit
-/// for bit, the product by the inverse transpose and the normalisation being odd; an empty
-/// struct for other shapes). Make one with `certify`: its members are derived from the
-/// instance and must agree with it.
+/// plane, a disk, a box and the cylinder's caps (`face_normal`:
+/// detail::normal_to_world_inline(M, e_i) for the plane's, the disk's and the cylinder's e_z
+/// and the box's e_x, e_y, e_z, the normal of every face hit a static filter decides, the
+/// same bits as forming it on each hit; −e_i's is the negation, bit for bit, the product by
+/// the inverse transpose and the normalisation being odd; an empty struct for other shapes).
+/// Make one with `certify`: its members are derived from the instance and must agree with it.
 struct NoFaceNormal {};
 template <class Shape>
 inline constexpr bool k_planar = std::is_same_v<Shape, Plane> || std::is_same_v<Shape, Disk>;
+/// The shapes with one prepared face normal, +z's: the plane, the disk, and the cylinder's
+/// caps.
+template <class Shape>
+inline constexpr bool k_axial_face = k_planar<Shape> || std::is_same_v<Shape, Cylinder>;
 template <class Shape>
 using FaceNormals =
-    std::conditional_t<k_planar<Shape>, Eigen::Vector3d,
+    std::conditional_t<k_axial_face<Shape>, Eigen::Vector3d,
                        std::conditional_t<std::is_same_v<Shape, Box>, std::array<Eigen::Vector3d, 3>, NoFaceNormal>>;
 /// The sphere's static-filter constants (detail::SphereFilterConstants); nothing for other shapes.
 struct NoFilterConstants {};
@@ -275,7 +279,7 @@ template <class Shape>
 CertifiedInstance<Shape> certify(const Instance<Shape>& instance) {
   const Transform& m = instance.world_from_object;
   CertifiedInstance<Shape> prepared{instance, object_ray_bound(m)};
-  if constexpr (k_planar<Shape>) {
+  if constexpr (k_axial_face<Shape>) {
     prepared.face_normal = detail::normal_to_world_inline(m, Eigen::Vector3d::UnitZ());
   } else if constexpr (std::is_same_v<Shape, Box>) {
     for (int i = 0; i < 3; ++i) {
@@ -607,6 +611,15 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
         const int axis = int(x_zero) + int(x_zero & y_zero);
         answer.hit =
             Hit{f.t, at(ray, f.t), f.normal[axis] * prepared.face_normal[static_cast<std::size_t>(axis)], f.point};
+      } else if constexpr (k_axial_face<Shape>) {
+        // The cylinder's: an object normal of exactly ±e_z (a cap) takes the prepared one,
+        // negated for −e_z (the same bits); a side's goes through normal_to_world. Every
+        // cylinder row 0.5–0.9 ns faster in rayform bench (three rounds interleaved with the
+        // build before); the cone's, for its base and apex, was 0.5–1.5 ns slower (GCC's
+        // layout of its larger query, not traced further), so it keeps normal_to_world.
+        const bool axial = f.normal.x() == 0 && f.normal.y() == 0 && std::abs(f.normal.z()) == 1;
+        answer.hit = Hit{f.t, at(ray, f.t), axial ? Eigen::Vector3d(f.normal.z() * prepared.face_normal)
+                                                  : normal_to_world(m, f.normal), f.point};
       } else {
         answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, f.normal), f.point};
       }
