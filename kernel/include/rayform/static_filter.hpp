@@ -589,11 +589,12 @@ RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
 /// when entry < exit (a side root outside the slab, or a plane crossing outside the side's
 /// interval, is not on the surface: the kernels' height and in-disk tests say the same).
 /// - An end's part (side or plane) is the one the kernel's own comparison of the two
-///   candidates' t̃ picks; it is decided when the exact order is the same (`exceeds` on their
-///   bounds), and the end is then that candidate with its own bound; otherwise the larger
-///   (smaller) t̃ with the larger bound (|max a_i − max b_i| ≤ max |a_i − b_i|), good for
-///   deciding emptiness but not for a hit. (No NaN reaches here: bounded_roots and slab_span
-///   give finite crossings with finite bounds, or ±∞ with 0 for none.)
+///   candidates' t̃ picks; it is decided when the exact order is the same (their t̃ apart by
+///   more than their bounds), and the end is then that candidate with its own bound;
+///   otherwise the larger (smaller) t̃ with the larger bound (|max a_i − max b_i| ≤
+///   max |a_i − b_i|), good for deciding emptiness but not for a hit. (No NaN reaches here:
+///   bounded_roots and slab_span give finite crossings with finite bounds, or ±∞ with 0 for
+///   none.)
 /// - The entry above the exit by more than their bounds is a decided miss; otherwise they must
 ///   be apart by more than their bounds (not near a rim), and then the entry is the hit if it
 ///   is placed inside (t_min, t_max), else the exit if that is, else it is a miss: the nearest
@@ -620,12 +621,13 @@ RAYFORM_INLINE StaticFilter span_filter(const Ray& r, BoundedCrossing side_in, B
   StaticFilter out;
   // Each end's part as the kernel's own comparison of the two candidates picks it (benign rays
   // take either at random, so the branches on it mispredict: they wait for the crossings only,
-  // not for their bounds), and whether the exact order is that one (`exceeds`, rarely false).
-  // Not known, the end is the larger (smaller) t with the larger bound.
+  // not for their bounds), and whether the exact order is that one (rarely not): when
+  // |t̃_side − t̃_plane| > e_side + e_plane, which is `exceeds` for whichever is larger, as
+  // fl(a − b) = −fl(b − a) (equal t̃'s give 0: not known). Not known, the end is the larger
+  // (smaller) t̃ with the larger bound.
   const bool side_enters = side_in.t > slab.in.t, side_leaves = side_out.t < slab.out.t;
-  // The exact order is the computed one when |t̃_side − t̃_plane| > e_side + e_plane: exceeds
-  // for whichever is larger, as fl(a − b) = −fl(b − a) (equal t̃'s give 0, not known).
-  const auto end = [](bool side_chosen, BoundedCrossing side, BoundedCrossing plane, bool& known) RAYFORM_INLINE_LAMBDA {
+  const auto end = [](bool side_chosen, BoundedCrossing side, BoundedCrossing plane,
+                       bool& known) RAYFORM_INLINE_LAMBDA {
     BoundedCrossing chosen = side_chosen ? side : plane;
     known = std::abs(side.t - plane.t) > side.e + plane.e;
     if (!known) chosen.e = std::max(side.e, plane.e);
