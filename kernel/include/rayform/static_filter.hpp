@@ -212,10 +212,10 @@ inline SphereFilterConstants sphere_translation_constants() {
 /// bounds took the prepared radii and twenty operations of input parts a ray until 2026-12-24
 /// (`rayform bench --primitive sphere`: rigid, similarity and affine 20.1–20.2 → 17.2–17.3
 /// ns, fast 12.6). A translation's constants carry its one rounded addition instead, an
-/// origin within u·|õ_i| of the exact one in each component (sphere_translation_constants). The roundings
-/// in the subnormal range (absolute, at most 2^-1075 each) get 2^-1040 in E_D, E_a and t's
-/// bound, and 3·2^-1040 in E_q for E_b's, E_s's and q̃'s; E_c's are inside c_one, which is at
-/// least 5u·(1 + 2^-45), 2^-96 beyond the 5u it covers. The constants carry the safety factor
+/// origin within u·|õ_i| of the exact one in each component (sphere_translation_constants).
+/// The roundings in the subnormal range (absolute, at most 2^-1075 each) get 2^-1040 in E_D,
+/// E_a and t's bound, and 3·2^-1040 in E_q for E_b's, E_s's and q̃'s; E_c's are inside c_one,
+/// which is at least 5u·(1 + 2^-45), 2^-96 beyond the 5u it covers. The constants carry the safety factor
 /// 1 + 2^-45 ≥ 1 + 256u, which covers the bounds' own evaluation (a few roundings of
 /// non-negative terms) and the few (1 + 2u) factors the derivation drops (N_v² ≤ ã·(1 + 4u),
 /// |x̃/ỹ| ≤ |t̃|(1 + 2u) and the like). A decision is taken only when the quantity is farther
@@ -603,17 +603,19 @@ RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
 ///   is one (the cylinder's cap; the cone's apex plane meets its solid in one point only).
 /// The hit is the kernel's: t̃ the double it computes for that part (QuadraticRoots,
 /// plane_crossing), its point (at, point_on_plane) and its object normal (`side_normal(p)`,
-/// or ±z). The ends are compared by `exceeds`. The cylinder compared them by outward steps
-/// (down, up: the same decisions up to equality) until 2026-12-24, when GCC had laid it out
-/// faster that way; by difference it is now 0.5–0.7 ns faster per row (`rayform bench
-/// --primitive cylinder --seconds 1`, three rounds interleaved with the build before). Taking
-/// each part from the kernel's comparison, with the bounds' test after it, made each cylinder
-/// row 1.3–1.5 ns faster again (certified/fast 1.41–1.60 → 1.36–1.52 in three such rounds), the
-/// cone's within noise: the branch on the part, which benign hits take at random, no longer
-/// waits for the bounds. Before, decided_extreme tested the two orders by `exceeds` first.
-/// (The order's test as one comparison of |t̃_side − t̃_plane|, rather than `exceeds` on the
-/// chosen pair: rigid, similarity and affine 0.4–0.5 ns faster, identity and translation 0.8
-/// ns slower, in three interleaved rounds; kept as the simpler code.)
+/// or ±z). The ends are compared by `exceeds`. Measured with `rayform bench --primitive P
+/// --seconds 1`, three rounds interleaved with the build before each change
+/// (docs/performance.md):
+/// - the cylinder compared its ends by outward steps (down, up: the same decisions up to
+///   equality) until 2026-12-24, the faster form under an older layout; by difference its rows
+///   are now 0.5–0.7 ns faster;
+/// - each part taken from the kernel's comparison, its bounds' test after it (before,
+///   decided_extreme tested the two orders by `exceeds` first, and the branch on the part,
+///   which benign hits take at random, waited for the bounds): every cylinder row 1.3–1.5 ns
+///   faster again (certified/fast 1.41–1.60 → 1.36–1.52), the cone's within noise;
+/// - the order's test as one comparison of |t̃_side − t̃_plane|, rather than `exceeds` on the
+///   chosen pair: the cylinder's rigid, similarity and affine rows 0.4–0.5 ns faster, identity
+///   and translation 0.8 ns slower; kept as the simpler code.
 template <class SideNormal>
 RAYFORM_INLINE StaticFilter span_filter(const Ray& r, BoundedCrossing side_in, BoundedCrossing side_out,
                                         const SlabSpan& slab, bool top, SideNormal side_normal) {
