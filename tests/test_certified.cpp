@@ -635,15 +635,17 @@ TEST_CASE("Certified, the sphere's, the cylinder's and the cone's filters under 
           "[certified][reference]") {
   // Under a translation the certified query gives the sphere's filter its translation
   // constants, the cylinder's no radii (r_o = r_v = 0, and its slab u·|õ_z|), and the cone's
-  // the radius translated_origin_radius, u·‖õ‖∞: each must hold for every exact origin within
-  // u·|õ_i| of the kernel's õ_i in each component, the direction exact. On the object rays of every
-  // family's cases (grazing, starting on the surface, far, scaled), each decision is checked
-  // against the exact answer (exact::answer, rationals) for the origins at the eight corners
-  // of that box and four drawn inside it: the same hit or miss, and the enclosure the query
-  // returns around the exact t. Fails with the cylinder's slab given r_o = 0 instead, and with
-  // the cone given r_o = 0 (checked: rays of the surface family); the sphere's and the cylinder's
-  // rounding terms' own additions for the relative error (docs/accuracy.md) are not caught,
-  // being smaller than the slack of the rounding bounds beside them on every ray tried.
+  // no radii with `translated` (|õ_z|/2 in its 1-norm, and its slab u·|õ_z|): each must hold
+  // for every exact origin within u·|õ_i| of the kernel's õ_i in each component, the direction
+  // exact. On the object rays of every family's cases (grazing, starting on the surface, far,
+  // scaled), each decision is checked against the exact answer (exact::answer, rationals) for
+  // the origins at the eight corners of that box and four drawn inside it: the same hit or
+  // miss, and the enclosure the query returns around the exact t. Fails with the cylinder's
+  // slab given r_o = 0 instead, with the cone given r_o = 0 when it took the box's radius, and
+  // with the cone's |õ_z|/2 left out of its 1-norm (checked: rays of the surface family, the
+  // last one from the apex). The sphere's, the cylinder's and the cone's rounding terms' own
+  // additions for the relative error (docs/accuracy.md) are not caught, being smaller than the
+  // slack of the rounding bounds beside them on every ray tried.
   std::mt19937_64 random(20261224);
   std::uniform_real_distribution<double> unit(-1, 1);
   long hits = 0, misses = 0;
@@ -682,7 +684,7 @@ TEST_CASE("Certified, the sphere's, the cylinder's and the cone's filters under 
     }
     for (const cases::Case& c : cases::suite_cases(family, "cone", 300, 20261224)) {
       const Ray r = to_object_space(c.transform, c.ray);
-      check(Cone{}, r, detail::cone_static_filter(r, detail::translated_origin_radius(r), 0));
+      check(Cone{}, r, detail::cone_static_filter(r, 0, 0, true));
     }
   }
   // Coverage: both outcomes decided often (3651 hits and 2253 misses with this seed).

@@ -471,14 +471,6 @@ RAYFORM_INLINE bool certified_planar_crossing(const Transform& m, const ObjectRa
   return true;
 }
 
-/// A radius r_o for a translation's object origin: õ = fl(o + x) with x = −c exactly
-/// (Transform's invariant) is one rounded addition from the exact o − c, so within u·|õ_i| ≤
-/// u·‖õ‖∞ of it in each component. The product with the safety factor rounds, but rounding is
-/// monotone and that error is itself a double (o, x and õ are), so the radius still holds it.
-RAYFORM_INLINE double translated_origin_radius(const Ray& object_ray) {
-  return k_filter_safety * k_filter_u * object_ray.origin.cwiseAbs().maxCoeff();
-}
-
 /// The static filter under an identity or translation transform, with radii of its own rather
 /// than the prepared bound's: the exact object ray is (o − c, v), v the world direction and the
 /// kernel's own (r_v = 0), and the kernel's origin õ = fl(o + x), x = −c exactly (Transform's
@@ -578,14 +570,12 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
       const double slab_ro = translated ? detail::k_filter_u * std::abs(object_ray.origin.z()) : radii.origin;
       f = detail::cylinder_static_filter(object_ray, radii.origin, radii.direction, slab_ro);
     } else if constexpr (std::is_same_v<Shape, Cone>) {
-      // Under a translation the box's radius, u·‖õ‖∞ from the kernel's object origin, rather
-      // than the prepared bound's from the world origin: certified/fast 1.98 → 1.87–1.91 in rayform
-      // bench. (The cone's õ_w = fl(1 − õ_z)/2 has an error of u·|õ_z|/2 that is not relative
-      // to õ_w, so the sphere's and the cylinder's fold would not drop its input parts.)
-      const detail::ObjectRayRadii radii = m.kind() == TransformKind::translation
-                                               ? detail::ObjectRayRadii{detail::translated_origin_radius(object_ray), 0.0}
-                                               : detail::radii(ray, prepared.bound);
-      f = detail::static_filter(prepared.instance.shape, object_ray, radii.origin, radii.direction);
+      // Under a translation no radii, as the cylinder's: the filter's bounds for a translated
+      // origin (static_filter.hpp). Until 2026-12-24 the box's radius u·‖õ‖∞, whose input
+      // parts cost the translation row 1.5 ns in rayform bench.
+      const bool translated = m.kind() == TransformKind::translation;
+      const detail::ObjectRayRadii radii = translated ? detail::ObjectRayRadii{} : detail::radii(ray, prepared.bound);
+      f = detail::cone_static_filter(object_ray, radii.origin, radii.direction, translated);
     } else {
       const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound);
       f = detail::static_filter(prepared.instance.shape, object_ray, radii.origin, radii.direction);

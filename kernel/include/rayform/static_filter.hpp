@@ -756,6 +756,14 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   return span_filter(r, side_in, side_out, slab, true, side_normal);
 }
 
+/// A radius r_o for a translation's object origin: õ = fl(o + x) with x = −c exactly
+/// (Transform's invariant) is one rounded addition from the exact o − c, so within u·|õ_i| ≤
+/// u·‖õ‖∞ of it in each component. The product with the safety factor rounds, but rounding is
+/// monotone and that error is itself a double (o, x and õ are), so the radius still holds it.
+RAYFORM_INLINE double translated_origin_radius(const Ray& object_ray) {
+  return k_filter_safety * k_filter_u * object_ray.origin.cwiseAbs().maxCoeff();
+}
+
 /// The cone's static filter: the solid x² + y² ≤ w² (w = (1 − z)/2) cut by the slab
 /// (span_filter): inside the slab w ∈ [0, 1], where that is the cone's nappe, and the plane
 /// z = 1 touches the solid only at the apex, so it is not a surface.
@@ -767,6 +775,25 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
 ///   24u·(n_o·n_v)² from rounding (each minor gamma(2) of n_o·n_v, its square about 5u of
 ///   (n_o·n_v)², the sum and difference 2u of three such terms). ã, b̃ and c̃ each round three
 ///   products and two sums: gamma(3), taken as 4u of their absolute-value sums.
+/// - An exact direction (r_v = 0, ṽ_w exact) and an origin that is exact (r_o = 0) or a
+///   translation's (`translated`, with r_o = r_v = 0: õ = fl(o + x), x = −c exactly, each
+///   õ_i within u·|õ_i| of the exact o*_i) take no input parts: the inputs' perturbation folds
+///   into the multiples of u, over a 1-norm n_o that has |õ_z|/2 in it under a translation.
+///   fl(1 − õ_z) is within u of itself (1 − õ_z is 0 or at least 2^-53 in magnitude, so no
+///   underflow, and halving it is exact), and under a translation (1 − õ_z)/2 is within
+///   u·|õ_z|/2 of o*_w: |õ_w − o*_w| ≤ u·w' with w' = |õ_w|, or |õ_w| + |õ_z|/2, and
+///   n_o = |õ_x| + |õ_y| + w'. The three minors' products pair an origin and a direction
+///   coordinate of different indices, each pair at most once, so together the minors move by at
+///   most u·n_o·n_v, each is at most n_o·n_v, and D moves by at most (2 + u)·u·(n_o·n_v)²:
+///   E_D's 24u becomes 26u (the u² inside the safety factor). b̃'s products pair equal indices,
+///   u·n_o·n_v more: 5u; c̃'s squares move by Σ(2|o_i| + Δ_i)·Δ_i ≤ (2 + u)·u·n_o²: 6u; ã none.
+///   The rounding terms hold over the larger n_o too. In `rayform bench --primitive cone`, three
+///   rounds interleaved with the build before (translation had taken the box's radius
+///   u·‖õ‖∞ as r_o): certified ns identity 26.9–27.2 → 24.9 (certified/fast 1.68–1.74 →
+///   1.55–1.56), translation 26.7–27.3 → 25.8–25.9 (1.72–1.74 → 1.64–1.66), rigid and
+///   similarity 0.5–1.3 ns slower (1.59–1.63 → 1.63–1.66), affine 1.60–1.61 both: the general
+///   path's one test more. (Its b̃ input part is now Δw, the same sum as the minors', which
+///   brought the rigid row back from 1.69.)
 /// - D̃ < −E_D is a decided miss: no real root means the quadric's value keeps one sign along
 ///   the line, and it cannot be negative throughout (where the line crosses w = 0 it is
 ///   x² + y² ≥ 0; a line with v_w = 0 has a = |v_xy|² ≥ 0), so the line misses the double
@@ -777,7 +804,7 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
 ///   is the one w grows toward: [t₂, ∞) for v_w > 0 (v_z < 0), (−∞, t₁] for v_z > 0 (ṽ_z's
 ///   sign is v_z's when |ṽ_z| ≥ 2r_v, which slab_span needs too). Anything else (a line
 ///   nearly parallel to a generator, or tangency) is undecided.
-RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double rv) {
+RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double rv, bool translated = false) {
   using Outcome = StaticFilter::Outcome;
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   StaticFilter out;
@@ -788,15 +815,30 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
   const double m_yw = o.y() * vw - ow * v.y();
   const double m_xy = o.x() * v.y() - o.y() * v.x();
   const double discriminant = m_xw * m_xw + m_yw * m_yw - m_xy * m_xy;
-  const double ro3 = std::max(ro, safety * (ro / 2 + u * std::abs(ow) + tiny));
   // −ṽ_z/2 is exact unless it underflows. (Not rv + tiny always: a subnormal r_v would make
   // every product with it subnormal, which this CPU runs about 30 ns slower per query.)
   const double rv3 = v.z() == 0 || std::abs(v.z()) >= 0x1p-1021 ? rv : rv + 0x1p-1074;
-  const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(ow);
   const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(vw);
-  const double d_o = 2 * ro3, d_v = 2 * rv3, n_ov = n_o * n_v;
-  const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
-  const double e_d = safety * (3 * (2 * n_ov + dw) * dw + 24 * u * n_ov * n_ov + tiny);
+  const double n_xyw = std::abs(o.x()) + std::abs(o.y()) + std::abs(ow);
+  double e_a = 0, e_b = 0, e_c = 0, e_d = 0;
+  if (ro == 0 && rv3 == 0) {  // folded (above)
+    const double n_o = translated ? n_xyw + std::abs(o.z()) / 2 : n_xyw, n_ov = n_o * n_v;
+    e_a = safety * (4 * u * n_v * n_v + tiny);
+    e_b = safety * (5 * u * n_ov + tiny);
+    e_c = safety * (6 * u * n_o * n_o + tiny);
+    e_d = safety * (26 * u * n_ov * n_ov + tiny);
+  } else {
+    // (A translation's ray here has a subnormal ṽ_z, whose half may round: the box's radius.)
+    if (translated) ro = translated_origin_radius(r);
+    const double n_o = n_xyw, n_ov = n_o * n_v;
+    const double ro3 = std::max(ro, safety * (ro / 2 + u * std::abs(ow) + tiny));
+    const double d_o = 2 * ro3, d_v = 2 * rv3;
+    const double dw = d_o * n_v + n_o * d_v + d_o * d_v;  // each minor's, and b̃'s, input part
+    e_a = safety * ((2 * n_v + d_v) * d_v + 4 * u * n_v * n_v + tiny);
+    e_b = safety * (dw + 4 * u * n_ov + tiny);
+    e_c = safety * ((2 * n_o + d_o) * d_o + 4 * u * n_o * n_o + tiny);
+    e_d = safety * (3 * (2 * n_ov + dw) * dw + 24 * u * n_ov * n_ov + tiny);
+  }
   // The kernel's own sign of D̃ first, as the cylinder's (a benign miss may cross the
   // infinite double cone or not): every certified row 0.6–1.0 ns faster in rayform bench,
   // but the fast ones moved by 0.4–0.5 ns in the same runs, so certified/fast within noise.
@@ -808,13 +850,11 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
   const double a = v.x() * v.x() + v.y() * v.y() - vw * vw;
   const double b = o.x() * v.x() + o.y() * v.y() - ow * vw;
   const double c = o.x() * o.x() + o.y() * o.y() - ow * ow;
-  const double e_a = safety * ((2 * n_v + d_v) * d_v + 4 * u * n_v * n_v + tiny);
-  const double e_b = safety * (d_o * n_v + (n_o + d_o) * d_v + 4 * u * n_ov + tiny);
-  const double e_c = safety * ((2 * n_o + d_o) * d_o + 4 * u * n_o * n_o + tiny);
   if (!(std::abs(a) >= 2 * e_a)) return out;  // a line nearly parallel to the side
   BoundedCrossing near, far;
   if (!bounded_roots(a, b, c, discriminant, e_a, e_b, e_c, e_d, near, far)) return out;
-  const SlabSpan slab = slab_span(r, ro, rv);
+  // A translation's slab takes u·|õ_z| for r_o, as the cylinder's.
+  const SlabSpan slab = slab_span(r, translated && ro == 0 ? u * std::abs(o.z()) : ro, rv);
   if (slab.outcome != SpanOutcome::found) {
     if (slab.outcome == SpanOutcome::empty) out.outcome = Outcome::miss;
     return out;
