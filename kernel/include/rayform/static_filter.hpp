@@ -779,9 +779,9 @@ RAYFORM_INLINE double translated_origin_radius(const Ray& object_ray) {
 ///   translation's (`translated`, with r_o = r_v = 0: õ = fl(o + x), x = −c exactly, each
 ///   õ_i within u·|õ_i| of the exact o*_i) take no input parts: the inputs' perturbation folds
 ///   into the multiples of u, over a 1-norm n_o that has |õ_z|/2 in it under a translation.
-///   fl(1 − õ_z) is within u of itself (1 − õ_z is 0 or at least 2^-53 in magnitude, so no
-///   underflow, and halving it is exact), and under a translation (1 − õ_z)/2 is within
-///   u·|õ_z|/2 of o*_w: |õ_w − o*_w| ≤ u·w' with w' = |õ_w|, or |õ_w| + |õ_z|/2, and
+///   fl(1 − õ_z) is within u·|fl(1 − õ_z)| of 1 − õ_z (which is 0 or at least 2^-53 in
+///   magnitude: no underflow, and halving is exact), and under a translation (1 − õ_z)/2 is
+///   within u·|õ_z|/2 of o*_w: |õ_w − o*_w| ≤ u·w' with w' = |õ_w|, or |õ_w| + |õ_z|/2, and
 ///   n_o = |õ_x| + |õ_y| + w'. The three minors' products pair an origin and a direction
 ///   coordinate of different indices, each pair at most once, so together the minors move by at
 ///   most u·n_o·n_v, each is at most n_o·n_v, and D moves by at most (2 + u)·u·(n_o·n_v)²:
