@@ -687,10 +687,47 @@ TEST_CASE("Certified, the sphere's, the cylinder's and the cone's filters under 
       check(Cone{}, r, detail::cone_static_filter(r, 0, 0, true));
     }
   }
-  // Coverage: both outcomes decided often (3651 hits and 2253 misses with this seed).
+  // Coverage: both outcomes decided often (3650 hits and 2246 misses with this seed).
   CAPTURE(hits, misses);
   CHECK(hits > 1000);
   CHECK(misses > 1000);
+}
+
+TEST_CASE("Certified, the cone's filter on an exact object ray: right on every family", "[certified][reference]") {
+  // The identity's path of cone_static_filter (r_o = r_v = 0): no input parts, õ_w's one
+  // rounding folded into the multiples of u (26u, 5u, 6u; static_filter.hpp). The object rays
+  // of every family's cone cases, taken as exact rays under the identity, each decision
+  // against the exact answer in rationals: the same hit or miss, and the enclosure around the
+  // exact t. Fails with E_D's multiple dropped on this path alone (checked: a grazing ray);
+  // its increments over the roundings' own 24u, 4u, 4u are within the slack, as the
+  // translation test says of its own.
+  long hits = 0, misses = 0;
+  for (const std::string& family : cases::suite_names()) {
+    CAPTURE(family);
+    for (const cases::Case& c : cases::suite_cases(family, "cone", 300, 20261224)) {
+      const Ray r = to_object_space(c.transform, c.ray);
+      const detail::StaticFilter f = detail::cone_static_filter(r, 0, 0);
+      if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
+      const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
+      ++(hit ? hits : misses);
+      exact::ExactRay exact_ray;
+      for (int k = 0; k < 3; ++k) {
+        exact_ray.o[k] = exact::rational(r.origin[k]);
+        exact_ray.v[k] = exact::rational(r.direction[k]);
+      }
+      const exact::ExactAnswer e = exact::answer(Cone{}, exact_ray, r);
+      CAPTURE(r.origin.transpose(), r.direction.transpose(), r.t_min, r.t_max, hit, f.t, f.error);
+      REQUIRE(e.hit == hit);
+      if (!hit) continue;
+      const detail::Enclosure enclosed = detail::filter_enclosure<Cone>(f);
+      REQUIRE(enclosed.lo <= e.t_lo);
+      REQUIRE(enclosed.hi >= e.t_hi);
+    }
+  }
+  // Coverage: both outcomes decided often (1185 hits and 740 misses with this seed).
+  CAPTURE(hits, misses);
+  CHECK(hits > 300);
+  CHECK(misses > 300);
 }
 
 TEST_CASE("Certified, the disk's rim decision holds for every object ray within the radii", "[certified]") {

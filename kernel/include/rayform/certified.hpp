@@ -572,7 +572,7 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
     } else if constexpr (std::is_same_v<Shape, Cone>) {
       // Under a translation no radii, as the cylinder's: the filter's bounds for a translated
       // origin (static_filter.hpp). Until 2026-12-24 the box's radius u·‖õ‖∞, whose input
-      // parts cost the translation row 1.5 ns in rayform bench.
+      // parts cost the translation row 0.9–1.4 ns in rayform bench.
       const bool translated = m.kind() == TransformKind::translation;
       const detail::ObjectRayRadii radii = translated ? detail::ObjectRayRadii{} : detail::radii(ray, prepared.bound);
       f = detail::cone_static_filter(object_ray, radii.origin, radii.direction, translated);
