@@ -678,12 +678,13 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   // needs (the pairs were for the residual).
   Eigen::Vector3d object_point;
   for (int i = 0; i < 3; ++i) object_point[i] = (p.hi[i] - delta * v[i]) + p.lo[i];
-  if constexpr (std::is_same_v<Shape, Sphere>) {
-    // The refined point of the unit sphere is its unit normal already when the computed |p|²
-    // (within 3u of |p|²) is within 2u of 1: then ||p| − 1| ≤ 2.5u, as close as n/|n| rounded
-    // comes, and the square root and division are saved. Tested before the gradient and its
-    // zero test below, which such a point (nonzero) would pass unchanged: the accurate
-    // sphere's identity and translation rows 0.5–0.7 ns faster (rayform bench).
+  // The sphere's unit-normal test (below) in its refined_hit<false>, the identity's and the
+  // translation's (and the far path's), before the gradient and its zero test, which a point
+  // that passes it (nonzero) passes unchanged: the accurate sphere's identity and translation
+  // rows 0.5–0.7 ns faster (rayform bench). Only there: in refined_hit<true> too, whose
+  // queries (the linear kinds') keep the test's code, the affine row was 0.6–1.2 ns slower.
+  constexpr bool sphere_first = std::is_same_v<Shape, Sphere> && !Unnormalised;
+  if constexpr (sphere_first) {
     if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
       const double squared = dot3(object_point, object_point);
       if (std::abs(squared - 1) <= 0x1p-52) return Hit{t, at(ray, t), object_point, object_point};
@@ -696,6 +697,13 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   if (zero) g = found.hit.normal;
   if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
     if (found.kind == PartKind::face) return Hit{t, at(ray, t), g, object_point};  // ±e_axis: unit
+    if (!sphere_first && found.kind == PartKind::sphere) {
+      // The refined point of the unit sphere is its unit normal already when the computed
+      // |p|² (within 3u of |p|²) is within 2u of 1: then ||p| − 1| ≤ 2.5u, as close as
+      // n/|n| rounded comes, and the square root and division are saved.
+      const double squared = dot3(object_point, object_point);
+      if (std::abs(squared - 1) <= 0x1p-52) return Hit{t, at(ray, t), object_point, object_point};
+    }
   }
   if constexpr (std::is_same_v<Shape, Cylinder> || std::is_same_v<Shape, Cone>) {
     if (m.kind() != TransformKind::affine && found.kind != PartKind::face) {
