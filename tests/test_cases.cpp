@@ -1,7 +1,9 @@
 // The eval contract: one answer per line in order, bad lines answered with errors, exact numbers.
 #include <catch2/catch.hpp>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <string>
@@ -264,5 +266,21 @@ TEST_CASE("bench: the cost against fast is each mode's intersect time over fast'
   CHECK(text.str().find("cost against fast, intersect, this run") != std::string::npos);
   CHECK(text.str().find("accurate <= 2x fast in ") != std::string::npos);
   CHECK(text.str().find(" of 5 rows; certified <= 1.3x fast in ") != std::string::npos);
+}
+
+// The benchmark's passes run with the stack moved down (call_with_stack_lowered), so that their
+// medians are over stack placements. A frame's local must then lie the pad's size lower: if
+// the pad were optimised away, both calls would put it at the same address.
+TEST_CASE("bench: a pass called with the stack lowered by n bytes has its frame n bytes lower") {
+  const std::function<double()> where = [] {
+    volatile char local = 0;
+    return static_cast<double>(reinterpret_cast<std::uintptr_t>(&local));
+  };
+  const double high = cases::call_with_stack_lowered(16, where);
+  const double low = cases::call_with_stack_lowered(16 + 1024, where);
+  // 1024 more bytes of pad, and at most a 32-byte alignment of it more (ASan's redzones
+  // align a dynamic alloca to 32).
+  CHECK(high - low >= 1024);
+  CHECK(high - low <= 1024 + 32);
 }
 #endif

@@ -1,6 +1,8 @@
 // The benchmark: typed kernel loops timed in interleaved rounds, errors from the reference.
 #include "bench.hpp"
 
+#include <alloca.h>
+
 #include <algorithm>
 #include <chrono>
 #include <fmt/format.h>
@@ -216,14 +218,27 @@ volatile double g_sink = 0;  // keeps every timed loop's answers alive
 /// Times every task of a primitive in interleaved rounds (a fresh random order each round, so
 /// drifts of a shared machine fall on all tasks alike; each timed pass right after an untimed
 /// one of the same task) and returns the median ns per ray.
+///
+/// Each pass runs with the stack moved down by a random multiple of 16 bytes within a page
+/// (call_with_stack_lowered), so that the median is over the loop's stack placements, not one
+/// process's. A loop's time can depend on where its stack slots fall within their page: the
+/// certified plane's identity loop took 7.2–12.2 ns per ray instead of 4.0 in 4 of 44
+/// processes (the kernel places each process's stack at random; reproduced with `setarch -R`
+/// and the environment's size, which moves the stack), and 3.9 again in such a process with
+/// its stack moved down by 64 bytes (docs/performance.md). Measurement bias from the
+/// environment's size: Mytkowicz, Diwan, Hauswirth and Sweeney, "Producing wrong data without
+/// doing anything obviously wrong!" (ASPLOS 2009); randomising the layout and summarising
+/// over it: Curtsinger and Berger, "Stabilizer" (ASPLOS 2013).
 std::vector<double> time_tasks(const std::vector<std::pair<std::size_t, Task>>& all, std::size_t rays, double seconds,
                                std::size_t& rounds, std::mt19937_64& shuffle_rng) {
+  std::uniform_int_distribution<std::size_t> slot(1, 256);  // 16 to 4096 bytes
   const auto once = [&](const Task& t) {
+    const std::size_t lower = 16 * slot(shuffle_rng);
     // One untimed pass first: the previous task's branches and data must not be billed to
     // this one (the certified loop, run just before, slowed the fast box twofold otherwise).
-    g_sink = g_sink + t.run();
+    g_sink = g_sink + call_with_stack_lowered(lower, t.run);
     const auto start = std::chrono::steady_clock::now();
-    g_sink = g_sink + t.run();
+    g_sink = g_sink + call_with_stack_lowered(lower, t.run);
     return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count() /
            static_cast<double>(rays);
   };
@@ -570,6 +585,12 @@ std::string goal_count(const std::vector<CostRatio>& ratios, double CostRatio::*
 }
 
 }  // namespace
+
+[[gnu::noinline]] double call_with_stack_lowered(std::size_t bytes, const std::function<double()>& run) {
+  void* pad = alloca(bytes);
+  asm volatile("" : : "r"(pad) : "memory");  // the pad is used, so the stack pointer moves
+  return run();
+}
 
 void run_bench(const BenchOptions& options, std::ostream& out) {
   std::vector<std::string> primitives;

@@ -2,7 +2,9 @@
 // that variant on the same rays beside it.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <string>
 
@@ -15,6 +17,11 @@ struct BenchOptions {
   std::size_t rays = 1024;        ///< rays per primitive and transform kind
   std::uint64_t seed = 1;
 };
+
+/// Calls `run` with the stack `bytes` lower than here (alloca), so that its frame and its loops'
+/// stack slots sit that much further down; the benchmark moves each timed pass by a random
+/// multiple of 16 bytes within a page this way (time_tasks in bench.cpp says why).
+double call_with_stack_lowered(std::size_t bytes, const std::function<double()>& run);
 
 /// Runs the benchmark and prints it to `out`. Throws std::invalid_argument for an unknown
 /// primitive.
