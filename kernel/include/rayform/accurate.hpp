@@ -681,8 +681,8 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
   // The sphere's unit-normal test (below) in its refined_hit<false>, the identity's and the
   // translation's (and the far path's), before the gradient and its zero test, which a point
   // that passes it (nonzero) passes unchanged: the accurate sphere's identity and translation
-  // rows 0.5–0.7 ns faster (rayform bench). Only there: in refined_hit<true> too, whose
-  // queries (the linear kinds') keep the test's code, the affine row was 0.6–1.2 ns slower.
+  // rows 0.5–0.8 ns faster (rayform bench). Only there: in refined_hit<true> too, whose
+  // queries (the linear kinds') keep the test's code, the affine row was 0.6–1.3 ns slower.
   constexpr bool sphere_first = std::is_same_v<Shape, Sphere> && !Unnormalised;
   if constexpr (sphere_first) {
     if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
