@@ -700,7 +700,12 @@ RAYFORM_INLINE std::optional<Hit> refined_hit(const Instance<Shape>& instance, c
     if (!sphere_first && found.kind == PartKind::sphere) {
       // The refined point of the unit sphere is its unit normal already when the computed
       // |p|² (within 3u of |p|²) is within 2u of 1: then ||p| − 1| ≤ 2.5u, as close as
-      // n/|n| rounded comes, and the square root and division are saved.
+      // n/|n| rounded comes, and the square root and division are saved. Since the early test
+      // above, no query runs this one (the sphere's refined_hit<true> serves the linear kinds
+      // alone, and no other shape has a sphere part), but the instantiations that compile it
+      // do not know that: without it the other shapes' accurate queries compiled differently,
+      // the cylinder's identity and translation rows 0.4–0.7 ns slower and the mesh's affine
+      // row 2 ns (rayform bench, a4eaaf1), so it stays.
       const double squared = dot3(object_point, object_point);
       if (std::abs(squared - 1) <= 0x1p-52) return Hit{t, at(ray, t), object_point, object_point};
     }
