@@ -5,9 +5,12 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "bench.hpp"
 #include "cases.hpp"
@@ -282,5 +285,26 @@ TEST_CASE("bench: a pass called with the stack lowered by n bytes has its frame 
   // align a dynamic alloca to 32).
   CHECK(high - low >= 1024);
   CHECK(high - low <= 1024 + 32);
+}
+
+// And the benchmark's timing loop runs every pass that way: a loop that records where its frame
+// lies sees several places, at most 4096 bytes apart (16 to 4096 bytes of lowering, plus ASan's
+// alignment). Called directly, as before the lowering, every pass would see the same one.
+TEST_CASE("bench: the timing loop runs its passes at different stack placements") {
+  std::set<std::uintptr_t> frames;
+  const std::function<double()> where = [&frames] {
+    volatile char local = 0;
+    frames.insert(reinterpret_cast<std::uintptr_t>(&local));
+    return 0.0;
+  };
+  std::mt19937_64 rng(7);
+  std::size_t rounds = 0;
+  const std::vector<double> medians = cases::time_passes({where}, 1, 0.0, rounds, rng);
+  REQUIRE(medians.size() == 1);
+  CHECK(rounds == 5);  // the least, for a budget of no time at all
+  // 12 passes (two for calibration, two a round), each lowered by one of 256 amounts: all in
+  // one place has probability 256^-11.
+  CHECK(frames.size() > 1);
+  CHECK(*frames.rbegin() - *frames.begin() <= 4096 + 32);
 }
 #endif

@@ -214,10 +214,11 @@ double median(std::vector<double> x) {
 }
 
 volatile double g_sink = 0;  // keeps every timed loop's answers alive
+}  // namespace
 
-/// Times every task of a primitive in interleaved rounds (a fresh random order each round, so
-/// drifts of a shared machine fall on all tasks alike; each timed pass right after an untimed
-/// one of the same task) and returns the median ns per ray.
+/// The rounds are interleaved, in a fresh random order each round, so that drifts of a shared
+/// machine fall on all loops alike; each timed pass comes right after an untimed one of the
+/// same loop.
 ///
 /// Each pass runs with the stack moved down by a random multiple of 16 bytes within a page
 /// (call_with_stack_lowered), so that the median is over the loop's stack placements, not one
@@ -229,40 +230,44 @@ volatile double g_sink = 0;  // keeps every timed loop's answers alive
 /// environment's size: Mytkowicz, Diwan, Hauswirth and Sweeney, "Producing wrong data without
 /// doing anything obviously wrong!" (ASPLOS 2009); randomising the layout and summarising
 /// over it: Curtsinger and Berger, "Stabilizer" (ASPLOS 2013).
-std::vector<double> time_tasks(const std::vector<std::pair<std::size_t, Task>>& all, std::size_t rays, double seconds,
-                               std::size_t& rounds, std::mt19937_64& shuffle_rng) {
+std::vector<double> time_passes(const std::vector<std::function<double()>>& all, std::size_t rays, double seconds,
+                                std::size_t& rounds, std::mt19937_64& shuffle_rng) {
   std::uniform_int_distribution<std::size_t> slot(1, 256);  // 16 to 4096 bytes
-  const auto once = [&](const Task& t) {
+  const auto once = [&](const std::function<double()>& run) {
     const std::size_t lower = 16 * slot(shuffle_rng);
     // One untimed pass first: the previous task's branches and data must not be billed to
     // this one (the certified loop, run just before, slowed the fast box twofold otherwise).
-    g_sink = g_sink + call_with_stack_lowered(lower, t.run);
+    g_sink = g_sink + call_with_stack_lowered(lower, run);
     const auto start = std::chrono::steady_clock::now();
-    g_sink = g_sink + call_with_stack_lowered(lower, t.run);
+    g_sink = g_sink + call_with_stack_lowered(lower, run);
     return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count() /
            static_cast<double>(rays);
   };
   double round_ns = 0;
-  for (const auto& entry : all) round_ns += once(entry.second) * static_cast<double>(rays);  // warm-up and calibration
+  for (const auto& run : all) round_ns += once(run) * static_cast<double>(rays);  // warm-up and calibration
   rounds = std::clamp<std::size_t>(static_cast<std::size_t>(seconds * 1e9 / std::max(round_ns, 1.0)), 5, 100000);
   std::vector<std::vector<double>> samples(all.size());
   std::vector<std::size_t> order(all.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   for (std::size_t r = 0; r < rounds; ++r) {
     std::shuffle(order.begin(), order.end(), shuffle_rng);
-    for (const std::size_t k : order) samples[k].push_back(once(all[k].second));
+    for (const std::size_t k : order) samples[k].push_back(once(all[k]));
   }
   std::vector<double> medians;
   for (auto& s : samples) medians.push_back(median(s));
   return medians;
 }
 
+namespace {
+
 /// Times `all` (result k's loop is all[k]) and writes each median and the round count into
 /// its result.
 void time_results(std::vector<Result>& results, const std::vector<std::pair<std::size_t, Task>>& all,
                   const BenchOptions& options, std::mt19937_64& shuffle_rng) {
   std::size_t rounds = 0;
-  const std::vector<double> medians = time_tasks(all, options.rays, options.seconds, rounds, shuffle_rng);
+  std::vector<std::function<double()>> runs;
+  for (const auto& entry : all) runs.push_back(entry.second.run);
+  const std::vector<double> medians = time_passes(runs, options.rays, options.seconds, rounds, shuffle_rng);
   for (std::size_t k = 0; k < results.size(); ++k) {
     results[k].ns_per_ray = medians[k];
     results[k].rounds = rounds;
