@@ -385,7 +385,8 @@ template <class Shape>
 ///   u·|N_hi|: |t̃ − t*| ≤ E = safety·(2u·|t̃| + tiny); under the identity N = −õ_z exactly,
 ///   so E = u·|t̃|·(1 + 2u) + 2^-1075. One radius, R = k·u·(1 + 2^-40)·|t̃| + 2^-1038 with k = 2
 ///   (identity) or 3 (translation), serves both the placement and the enclosure: computed (one
-///   product, one sum, each rounding by at most u), R·(1 − u) ≥ E + u·|t̃| + 2^-1075 with room,
+///   fused multiply-add where the CPU has FMA, else a product and a sum, each rounding by at
+///   most u), R·(1 − u) ≥ E + u·|t̃| + 2^-1075 with room,
 ///   so fl(t̃ − R) ≤ t̃ − E and fl(t̃ + R) ≥ t̃ + E (enclosure()'s argument). Then lo = fl(t̃ − R) >
 ///   t_min and hi = fl(t̃ + R) < t_max place t* inside, hi ≤ t_min or lo ≥ t_max outside (rounding
 ///   is monotone, and t_min, t_max are doubles), and [lo, hi] is the enclosure: as wide as
@@ -405,29 +406,43 @@ template <class Shape>
 ///   safety², which leaves two multiplications out of the chain.
 /// `rayform bench --primitive P --seconds 1`, two rounds interleaved with the build before
 /// (certified ns; fast 2.4–2.9 for the plane, 3.5–4.2 for the disk): plane identity 4.2 →
-/// 4.0–4.5, translation 4.9 → 4.3–4.6, disk identity 7.7 → 6.7–6.9, translation 9.4 → 7.5
-/// (each step's own numbers in docs/performance.md).
+/// 4.0–4.5, translation 4.9 → 4.3–4.6, disk identity 7.7 → 6.7–6.9, translation 9.4 → 7.5.
+/// Then without the Ray copy, R's constant set with the translation and R by one FMA (two
+/// whole-suite runs, certified/fast): plane identity 1.60 → 1.31–1.32, translation 1.51 →
+/// 1.28–1.30, disk identity 1.87–1.89 → 1.73–1.78, translation 1.84–1.85 → 1.64–1.69 (each
+/// step's own numbers in docs/performance.md).
 /// NaN, ∞, and a t̃ or rim too close to call go on to the static filter: false.
 template <bool Disk>
 RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, CertifiedAnswer& answer) {
   constexpr double u = k_filter_u;
-  const Ray r = to_object_space(m.kind(), m.object_from_world(), ray);
-  const Eigen::Vector3d& v = r.direction;
-  if (v.z() == 0) return true;  // a miss
-  const double t = plane_crossing(r, 0.0);
   const bool identity = m.kind() == TransformKind::identity;
+  // The kernel's object ray (to_object_space's, the same doubles) as three origin components
+  // beside the world direction, not a Ray: the copy that to_object_space returns went through
+  // the stack, four stores and their loads on every ray (docs/performance.md has the cost).
+  const Eigen::Vector3d& v = ray.direction;
+  double ox = ray.origin.x(), oy = ray.origin.y(), oz = ray.origin.z();
+  double k = 2 * u * (1 + 0x1p-40);  // R's k·u(1 + 2^-40), below
+  if (!identity) {
+    const Eigen::Matrix4d& x = m.object_from_world();
+    ox += x(0, 3);
+    oy += x(1, 3);
+    oz += x(2, 3);
+    k = 3 * u * (1 + 0x1p-40);
+  }
+  if (v.z() == 0) return true;  // a miss
+  const double t = (0.0 - oz) / v.z();  // plane_crossing's
   const double magnitude = std::abs(t);
-  const double radius = (identity ? 2 * u * (1 + 0x1p-40) : 3 * u * (1 + 0x1p-40)) * magnitude + 0x1p-1038;
+  const double radius = fast_mul_add(k, magnitude, 0x1p-1038);
   const double lo = t - radius, hi = t + radius;
-  if (!(lo > r.t_min && hi < r.t_max)) return hi <= r.t_min || lo >= r.t_max;
-  const Eigen::Vector3d p = point_on_plane(r, t, 0.0);
+  if (!(lo > ray.t_min && hi < ray.t_max)) return hi <= ray.t_min || lo >= ray.t_max;
+  const Eigen::Vector3d p(fast_mul_add(t, v.x(), ox), fast_mul_add(t, v.y(), oy), 0.0);  // point_on_plane's
   if constexpr (Disk) {
     // E_i ≤ E for both i, from the ray's magnitudes (a ≥ |õ_i|, b ≥ |v_i|, which do not wait
     // for t): |p̃_i| ≤ (|õ_i| + |t̃·v_i|)·(1 + 2u), so E_i ≤ (r + u)·a + (E + 2u·|t̃|)·b + tiny up
     // to (1 + 3u) factors, r = u or 0. E + 2u·|t̃| ≤ 4u·(1 + 2^-46)·|t̃| + 2^-1039 under both
     // kinds, and s₂ times that is at most 4u·(1 + 2^-42)·|t̃| + 2^-1038, the constant below. Per
     // component, with |p̃_i| itself, the bound cost 3.8 of an 11 ns query in a scratch loop.
-    const double a = std::max(std::abs(r.origin.x()), std::abs(r.origin.y()));
+    const double a = std::max(std::abs(ox), std::abs(oy));
     const double b = std::max(std::abs(v.x()), std::abs(v.y()));
     constexpr double s2 = 1 + 0x1p-43;  // ≥ safety², folded into each term's constant
     const double origin = identity ? u * s2 : 2 * u * s2;
