@@ -394,8 +394,10 @@ template <class Shape>
 ///   roundings fewer than place() and enclosure() take (measured below). Placement is a little
 ///   less decisive under translation (3u·|t̃| where place() had 2u·|t̃|: test_certified's rays
 ///   within 4 ulps of t_min or t_max, 1–2% fewer decided). A t̃ that is ∞ or NaN makes lo or hi
-///   NaN: undecided. v_z = 0 is the kernel's miss (parallel, or in the plane), as in the static
-///   filter.
+///   NaN (the other ∞ or NaN): neither placed inside nor outside, so undecided. v_z = 0 is the
+///   kernel's miss (parallel, or in the plane), as in the static filter: its t̃ = ±∞ or NaN (an
+///   IEEE division by zero) is not placed, and the test of v_z runs there, off the hit's path
+///   (before the division, it cost the plane's identity row 0.04–0.05 of fast's time).
 /// - the disk's rim: the kernel's point p̃_i = fl(õ_i + t̃·v_i) (one rounding or two) is within
 ///   E_i = safety·(r_i + E·|v_i| + u·(|t̃·v_i| + |p̃_i|) + tiny) of p*_i = o*_i + t*·v_i, r_i the
 ///   origin's bound above; so p̃_x² + p̃_y² − 1 (computed) is within Σ(2|p̃_i| + E_i)·E_i +
@@ -429,12 +431,12 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
     oz += x(2, 3);
     k = 3 * u * (1 + 0x1p-40);
   }
-  if (v.z() == 0) return true;  // a miss
-  const double t = (0.0 - oz) / v.z();  // plane_crossing's
+  const double t = (0.0 - oz) / v.z();  // plane_crossing's where v_z ≠ 0
   const double magnitude = std::abs(t);
   const double radius = fast_mul_add(k, magnitude, 0x1p-1038);
   const double lo = t - radius, hi = t + radius;
-  if (!(lo > ray.t_min && hi < ray.t_max)) return hi <= ray.t_min || lo >= ray.t_max;
+  // v_z = 0 (t̃ = ±∞ or NaN: never placed inside, never outside) is the kernel's miss.
+  if (!(lo > ray.t_min && hi < ray.t_max)) return hi <= ray.t_min || lo >= ray.t_max || v.z() == 0;
   const Eigen::Vector3d p(fast_mul_add(t, v.x(), ox), fast_mul_add(t, v.y(), oy), 0.0);  // point_on_plane's
   if constexpr (Disk) {
     // E_i ≤ E for both i, from the ray's magnitudes (a ≥ |õ_i|, b ≥ |v_i|, which do not wait
