@@ -411,8 +411,9 @@ template <class Shape>
 /// 4.0–4.5, translation 4.9 → 4.3–4.6, disk identity 7.7 → 6.7–6.9, translation 9.4 → 7.5.
 /// Then without the Ray copy, R's constant set with the translation and R by one FMA (two
 /// whole-suite runs, certified/fast): plane identity 1.60 → 1.31–1.32, translation 1.51 →
-/// 1.28–1.30, disk identity 1.87–1.89 → 1.73–1.78, translation 1.84–1.85 → 1.64–1.69 (each
-/// step's own numbers in docs/performance.md).
+/// 1.28–1.30, disk identity 1.87–1.89 → 1.73–1.78, translation 1.84–1.85 → 1.64–1.69; and
+/// with v_z's test off the hit's path (four more): plane identity 1.27–1.30, translation
+/// 1.21–1.25 (each step's own numbers in docs/performance.md).
 /// NaN, ∞, and a t̃ or rim too close to call go on to the static filter: false.
 template <bool Disk>
 RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, CertifiedAnswer& answer) {
