@@ -351,6 +351,34 @@ TEST_CASE("Extreme, an inverse whose norm overflows leaves every certified query
   }
 }
 
+TEST_CASE("Extreme, a sphere line whose |v|² underflows: the filter does not decide it on rounding alone",
+          "[extreme][reference]") {
+  // Found by the fuzz target (fuzz/corpus/kernel/sphere-underflowed-a, 2026-12-24): an affine
+  // transform with near-equal rows maps the ray to an object origin near 4e59 and a direction
+  // near 1e-199, whose squares underflow, so ã = fl(ṽ·ṽ) = 0 where |ṽ|² ≈ 1.6e-398. The exact
+  // line passes 0.76 from the centre (t ≈ 4.8e258); the kernel's cross product is rounding of
+  // a 3e-141 cancellation, so D̃ = ã − |õ × ṽ|² came out negative, and E_D, a multiple of ã,
+  // was its subnormal term alone: the sphere's filter decided a miss. ã + 2^-1072 in E_D
+  // (static_filter.hpp) leaves the case to the balls and the rationals.
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  matrix.row(0) << 0x1.56e1fc2f8f359p-997, 0x1.0000009p+785, 0x1.a717171712d71p+788, 0x1.0b0000876f471p-1017;
+  matrix.row(1) << 0x1.17171717171p+792, 0x1.1717171717171p+792, 0x1.1717171717171p+792, 0x0.0000000007171p-1022;
+  matrix.row(2) << 0x1.171p+792, 0x1.1717171717171p+792, 0x1.171717171f171p+792, -0x1.c710000717171p+480;
+  const Transform m = Transform::from_matrix(matrix);
+  Ray ray{{-0x1.dddddddddddddp+478, -0x1.cfcfcfcfcfcfcp+976, 0x1.1fcfcfcfcfcfcp+792},
+          {0x0.0000071717171p-1022, 0x1.7p+117, 0x0.0000000474747p-1022}};
+  const Answers answers = answer(Sphere{}, m, ray);
+  REQUIRE(answers.exact.hit.has_value());
+  REQUIRE(answers.certified.hit.has_value());
+  CHECK(answers.certified.exact_fallback);
+  require_certified_matches_reference(answers);
+  // The filter itself is undecided there (it had decided a miss).
+  const Ray object_ray = to_object_space(m, ray);
+  REQUIRE(dot3(object_ray.direction, object_ray.direction) == 0);
+  CHECK(detail::sphere_static_filter(object_ray, certify(Instance{Sphere{}, m}).filter).outcome ==
+        detail::StaticFilter::Outcome::undecided);
+}
+
 TEST_CASE("Extreme, an exact t beyond the largest double, bracketed by a walk that steps onto infinity", "[extreme][reference]") {
   // Found by the fuzz target (fuzz/corpus/kernel/walk-past-largest-double): a subnormal
   // direction from next to the object's centre, so the exact t is beyond every double and the

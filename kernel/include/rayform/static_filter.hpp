@@ -213,9 +213,11 @@ inline SphereFilterConstants sphere_translation_constants() {
 /// (`rayform bench --primitive sphere`: rigid, similarity and affine 20.1–20.2 → 17.2–17.3
 /// ns, fast 12.6). A translation's constants carry its one rounded addition instead, an
 /// origin within u·|õ_i| of the exact one in each component (sphere_translation_constants).
-/// The roundings in the subnormal range (absolute, at most 2^-1075 each) get 2^-1040 in E_D,
-/// E_a and t's bound, and 3·2^-1040 in E_q for E_b's, E_s's and q̃'s; E_c's are inside c_one,
-/// which is at least 5u·(1 + 2^-45), 2^-96 beyond the 5u it covers. The constants carry the safety factor
+/// E_D's terms are multiples of |ṽ|², taken as multiples of ã + 2^-1072 (ã's squares may
+/// underflow: at e_d below). The roundings in the subnormal range (absolute, at most 2^-1075
+/// each) get 2^-1040 in E_D, E_a and t's bound, and 3·2^-1040 in E_q for E_b's, E_s's and q̃'s;
+/// E_c's are inside c_one, which is at least 5u·(1 + 2^-45), 2^-96 beyond the 5u it covers.
+/// The constants carry the safety factor
 /// 1 + 2^-45 ≥ 1 + 256u, which covers the bounds' own evaluation (a few roundings of
 /// non-negative terms) and the few (1 + 2u) factors the derivation drops (N_v² ≤ ã·(1 + 4u),
 /// |x̃/ỹ| ≤ |t̃|(1 + 2u) and the like). A decision is taken only when the quantity is farther
@@ -243,7 +245,12 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, const SphereFilte
   const double oo = dot3(o, o);
   const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(o.z());
   constexpr double base = safety * tiny;
-  const double e_d = base + a * ((k.d_one + k.d_linear * n_o) + k.d_square * oo);
+  // E_D's terms are multiples of N_v² = |ṽ|², taken as multiples of ã: N_v² ≤ (ã + 3·2^-1075)·
+  // (1 + 4u), its three products rounding by 2^-1075 at most where they underflow. Hence
+  // ã + 2^-1072, the same double as ã from 2^-1020 up; without it an ã that underflowed to 0
+  // made E_D the subnormal term alone (fuzz/corpus/kernel/sphere-underflowed-a: |ṽ|² ≈ 10⁻³⁹⁸
+  // beside õõ ≈ 10¹¹⁹, a D̃ of rounding alone decided a miss where the exact line hits).
+  const double e_d = base + (a + 0x1p-1072) * ((k.d_one + k.d_linear * n_o) + k.d_square * oo);
   if (discriminant < -e_d) {
     out.outcome = Outcome::miss;  // no real root: the exact line misses the sphere
     return out;
