@@ -302,8 +302,8 @@ TEST_CASE("bench: the timing loop runs its passes at different stack placements"
   const std::vector<double> medians = cases::time_passes({where}, 1, 0.0, rounds, rng);
   REQUIRE(medians.size() == 1);
   CHECK(rounds == 5);  // the least, for a budget of no time at all
-  // 12 passes (two for calibration, two a round), each lowered by one of 256 amounts: all in
-  // one place has probability 256^-11.
+  // 6 lowerings drawn (one for the calibration, one a round; each serves its untimed and its
+  // timed pass), each one of 256 amounts: all alike has probability 256^-5, about 1e-12.
   CHECK(frames.size() > 1);
   CHECK(*frames.rbegin() - *frames.begin() <= 4096 + 32);
 }

@@ -217,9 +217,9 @@ inline SphereFilterConstants sphere_translation_constants() {
 /// underflow: at e_d below). The roundings in the subnormal range (absolute, at most 2^-1075
 /// each) get 2^-1040 in E_D, E_a and t's bound, and 3·2^-1040 in E_q for E_b's, E_s's and q̃'s;
 /// E_c's are inside c_one, which is at least 5u·(1 + 2^-45), 2^-96 beyond the 5u it covers.
-/// The constants carry the safety factor
-/// 1 + 2^-45 ≥ 1 + 256u, which covers the bounds' own evaluation (a few roundings of
-/// non-negative terms) and the few (1 + 2u) factors the derivation drops (N_v² ≤ ã·(1 + 4u),
+/// The constants carry the safety factor 1 + 2^-45 ≥ 1 + 256u, which covers the bounds' own
+/// evaluation (a few roundings of non-negative terms) and the few (1 + 2u) factors the
+/// derivation drops (N_v² ≤ (ã + 2^-1072)·(1 + 4u),
 /// |x̃/ỹ| ≤ |t̃|(1 + 2u) and the like). A decision is taken only when the quantity is farther
 /// from its threshold than its bound; otherwise the filter is undecided and the ball filter
 /// runs. NaN and ∞ anywhere leave it undecided.
