@@ -830,9 +830,10 @@ TEST_CASE("Certified, the plane's and the disk's identity and translation path: 
     }
     // Coverage: most cases decided here, both outcomes, hits under translation; and some left
     // to the static filter (a bound that decided everything would be suspect on these rays).
-    // Measured: 10 269 of 12 000 plane and 9577 of 12 000 disk rays decided, 6672 and 2710 hits,
-    // 3306 and 1401 of them translated (10 408, 9716, 6724, 2729, 3358 and 1420 before the one
-    // radius of certified_axis_crossing, 3u·|t̃| rather than place()'s 2u·|t̃| under translation).
+    // Measured: 10 269 of 12 000 plane and 9272 of 12 000 disk rays decided, 6672 and 2558 hits,
+    // 3306 and 1360 of them translated (10 408, 9716, 6724, 2729, 3358 and 1420 before the one
+    // radius of certified_axis_crossing, 3u·|t̃| rather than place()'s 2u·|t̃| under translation;
+    // the disk's 9577, 2710 and 1401 before its rim margin from the origin alone, 2026-12-24).
     CAPTURE(disk, cases, decided, hits, misses, translated_hits);
     CHECK(decided > cases / 2);
     CHECK(decided < cases);
@@ -847,9 +848,9 @@ TEST_CASE("Certified, the disk's identity and translation path: rims reached fro
   // heights from 2^-4 to 2^30, rays aimed within 64 ulps of the rim, so that what decides is
   // t̃'s error carried along v into the point and the squares' roundings. Every decision must
   // be the reference's and every enclosure hold (check_decided_answer). Checked by breaking
-  // the code: with the rim margin zeroed, decisions here go wrong. The t term alone guards a
-  // worst case of aligned roundings that random rays do not reach: with it left out, no
-  // decision here went wrong (it decided 7582 rays instead of 7084).
+  // the code: with the rim margin's constant term zeroed, decisions here go wrong. Most of
+  // that term guards a worst case of aligned roundings that random rays do not reach: cut
+  // from 19u to u, no decision here went wrong.
   std::mt19937_64 rng(20261224);
   std::uniform_real_distribution<double> unit(-1, 1);
   std::uniform_int_distribution<int> rim_ulps(-64, 64);
@@ -881,10 +882,59 @@ TEST_CASE("Certified, the disk's identity and translation path: rims reached fro
     }
   }
   // Coverage: both outcomes decided, and many left undecided (the rays are within the bound's
-  // reach of the rim by construction). Measured: 7084 of 8000 decided, 3600 hits.
+  // reach of the rim by construction). Measured: 5687 of 8000 decided, 2883 hits (7084 and
+  // 3600 before the rim margin from the origin alone, 2026-12-24, which is looser here).
   CAPTURE(cases, decided, hits, misses);
   CHECK(hits > 1000);
   CHECK(misses > 1000);
+  CHECK(decided < cases);
+}
+
+TEST_CASE("Certified, the disk's identity and translation path: a subnormal t and a direction near the largest double",
+          "[certified][reference]") {
+  // t̃ = fl(õ_z/|v_z|) below 2^-1022, where its rounding is absolute (up to 2^-1075), times
+  // v_x, v_y near 2^1023: the point then carries up to 2^-51 of that error, which the rim
+  // margin's a + 1 holds (certified.hpp). Rays aimed within 2^-40 to 2^-52 of the rim, under
+  // the identity and integer translations (exact, so õ = o − c). Every decision must be the
+  // reference's and every enclosure hold. The random rays here do not reach that worst case:
+  // with the + 1 left out of the margin (19u → 11u), none of these decisions went wrong.
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> rim_exponent(40, 52);
+  long cases = 0, decided = 0, hits = 0, misses = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const bool translated = i % 2 == 1;
+    // In the plane only: a z shift would swallow the origin's height.
+    const Eigen::Vector3d centre =
+        translated ? Eigen::Vector3d(std::round(8 * unit(rng)), std::round(8 * unit(rng)), 0) : Eigen::Vector3d::Zero();
+    const Transform m = translated ? Transform::translate(centre) : Transform();
+    const double angle = 3.141592653589793 * unit(rng);
+    const double radius = 1 + unit(rng) * std::ldexp(1.0, -rim_exponent(rng));
+    const Eigen::Vector2d target(radius * std::cos(angle), radius * std::sin(angle));
+    // The direction's in-plane part near 2^1023, its z part small: t* = o_z/|v_z| ≈ 2^-1023.
+    const double height = std::ldexp(1 + (unit(rng) + 1) / 2, -1022);  // o_z, a normal double
+    const double vz = -(3 + unit(rng));
+    const Eigen::Vector2d along = std::ldexp(1.0, 1023) * Eigen::Vector2d(unit(rng), unit(rng));
+    const Eigen::Vector2d start = target - height / -vz * along;
+    const Ray ray{centre + Eigen::Vector3d(start.x(), start.y(), height), Eigen::Vector3d(along.x(), along.y(), vz)};
+    const double t = (0.0 - (ray.origin.z() + m.object_from_world()(2, 3))) / vz;  // the kernel's t̃
+    REQUIRE(t > 0);
+    REQUIRE(t < 0x1p-1022);  // the premise: subnormal
+    const cases::Case c{nlohmann::json(i), cases::AnyShape(Disk{}), m, ray};
+    CAPTURE(i, centre.transpose(), ray.origin.transpose(), ray.direction.transpose());
+    ++cases;
+    CertifiedAnswer a;
+    if (!detail::certified_axis_crossing<true>(m, ray, a)) continue;
+    ++decided;
+    if (check_decided_answer<Disk>(c, a)) {
+      ++hits;
+    } else {
+      ++misses;
+    }
+  }
+  CAPTURE(cases, decided, hits, misses);
+  CHECK(hits > 500);
+  CHECK(misses > 500);
   CHECK(decided < cases);
 }
 

@@ -399,13 +399,26 @@ template <class Shape>
 ///   IEEE division by zero) is not placed, and the test of v_z runs there, off the hit's path
 ///   (before the division, it cost the plane's identity row 0.04–0.05 of fast's time).
 /// - the disk's rim: the kernel's point p̃_i = fl(õ_i + t̃·v_i) (one rounding or two) is within
-///   E_i = safety·(r_i + E·|v_i| + u·(|t̃·v_i| + |p̃_i|) + tiny) of p*_i = o*_i + t*·v_i, r_i the
-///   origin's bound above; so p̃_x² + p̃_y² − 1 (computed) is within Σ(2|p̃_i| + E_i)·E_i +
-///   3u·(p̃_x² + p̃_y² + 1) + tiny of p*_x² + p*_y² − 1 (the squares', the sum's and the
-///   difference's roundings), and the exact point is inside the closed disk when the computed
-///   value is below minus that, outside when above. Both safety factors (the bound's and the
-///   rim margin's own evaluation) are folded into each term's constant as s₂ = 1 + 2^-43 ≥
-///   safety², which leaves two multiplications out of the chain.
+///   u·|p̃_i| + u·|t̃·v_i| + 2^-1075 of õ_i + t̃·v_i, and p*_i = o*_i + t*·v_i is within r_i +
+///   |t* − t̃|·|v_i| of that. t̃ = fl(N_hi/v_z) rounds by at most u·|t̃| + 2^-1075 (the second
+///   where it is subnormal) and N_hi by u·|N_hi|/(1 − u), so |t* − t̃|·|v_i| ≤
+///   2u(1 + 2u)·|t̃·v_i| + 4u(1 + 2u): the absolute part times |v_i| < 2^1024 is below 2^-51.
+///   With |t̃·v_i| ≤ (|õ_i| + |p̃_i|)(1 + 3u) + 2^-1074 (from p̃_i's rounding), every
+///   component's E_i = |p̃_i − p*_i| ≤ κ·(|p̃_i| + a + 1), κ = 4u(1 + 4u), a = max(|õ_x|, |õ_y|).
+///   Then |Σ p*_i² − Σ p̃_i²| ≤ Σ E_i·(2|p̃_i| + E_i) ≤ (2κ + 2κ²)·s + 2κ(a + 1)(|p̃_x| + |p̃_y|)
+///   + 4κ²(a + 1)², s = p̃_x² + p̃_y² (using (x + y)² ≤ 2x² + 2y²), and |p̃_x| + |p̃_y| ≤
+///   √(2s) ≤ (s + 1)/√2. The squares', the sum's and the difference's roundings add
+///   3u(1 + 2u)·(s̃ + 1), s̃ the computed sum (s ≤ s̃·(1 + 3.1u) + 2^-1074). So with
+///   w = α·(a + 1) + β, α = 2κ and β = 2κ + 2κ² + 3u(1 + 2u) (with room: ≤ 8u·(1 + 2^-40)
+///   and 11u·(1 + 2^-40)), the computed side s̃ − 1 is within w·(s̃ + 1) + w² of the exact
+///   p*_x² + p*_y² − 1; w = fl(8u(1 + 2^-39)·a + 19u(1 + 2^-39)) and the margin's two FMAs,
+///   each rounding down by at most a factor 1 − u, stay above it. The exact point is inside
+///   the closed disk when the computed side is below minus the margin, outside when above.
+///   NaN or ∞ anywhere makes the margin or the side NaN or ∞: undecided. This margin waits
+///   for nothing but the origin's components; near the rim it is about 2·(8u·a + 19u). Until
+///   2026-12-24 the margin was built from t̃'s and the direction's magnitudes and each |p̃_i|
+///   (about 2·(u·a + 4u·|t̃|·b)·(|p̃_x| + |p̃_y|) + 6u ≈ 14u·a + 17u near the rim, and about
+///   eleven more operations): measured below and in docs/performance.md.
 /// `rayform bench --primitive P --seconds 1`, two rounds interleaved with the build before
 /// (certified ns; fast 2.4–2.9 for the plane, 3.5–4.2 for the disk): plane identity 4.2 →
 /// 4.0–4.5, translation 4.9 → 4.3–4.6, disk identity 7.7 → 6.7–6.9, translation 9.4 → 7.5.
@@ -440,20 +453,13 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
   if (!(lo > ray.t_min && hi < ray.t_max)) return hi <= ray.t_min || lo >= ray.t_max || v.z() == 0;
   const Eigen::Vector3d p(fast_mul_add(t, v.x(), ox), fast_mul_add(t, v.y(), oy), 0.0);  // point_on_plane's
   if constexpr (Disk) {
-    // E_i ≤ E for both i, from the ray's magnitudes (a ≥ |õ_i|, b ≥ |v_i|, which do not wait
-    // for t): |p̃_i| ≤ (|õ_i| + |t̃·v_i|)·(1 + 2u), so E_i ≤ (r + u)·a + (E + 2u·|t̃|)·b + tiny up
-    // to (1 + 3u) factors, r = u or 0. E + 2u·|t̃| ≤ 4u·(1 + 2^-46)·|t̃| + 2^-1039 under both
-    // kinds, and s₂ times that is at most 4u·(1 + 2^-42)·|t̃| + 2^-1038, the constant below. Per
-    // component, with |p̃_i| itself, the bound cost 3.8 of an 11 ns query in a scratch loop.
+    // The rim margin w·(s̃ + 1) + w² with w = α·(a + 1) + β, a = max(|õ_x|, |õ_y|) (derived
+    // above): from the origin's magnitude alone, not t̃'s or the direction's.
     const double a = std::max(std::abs(ox), std::abs(oy));
-    const double b = std::max(std::abs(v.x()), std::abs(v.y()));
-    constexpr double s2 = 1 + 0x1p-43;  // ≥ safety², folded into each term's constant
-    const double origin = identity ? u * s2 : 2 * u * s2;
-    const double bound = origin * a + (4 * u * (1 + 0x1p-42) * magnitude + 0x1p-1038) * b + 0x1p-1039;
+    const double w = fast_mul_add(8 * u * (1 + 0x1p-39), a, 19 * u * (1 + 0x1p-39));
     const double squares = p.x() * p.x() + p.y() * p.y();
     const double side = squares - 1;
-    const double e_side =
-        2 * bound * (std::abs(p.x()) + std::abs(p.y()) + bound) + (3 * u * s2 * squares + (3 * u * s2 + 0x1p-1039));
+    const double e_side = fast_mul_add(w, w, fast_mul_add(w, squares, w));
     if (side > e_side) return true;  // outside the rim: a miss
     if (!(side < -e_side)) return false;
   }
