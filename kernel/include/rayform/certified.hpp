@@ -412,13 +412,15 @@ template <class Shape>
 ///   w = α·(a + 1) + β, α = 2κ and β = 2κ + 2κ² + 3u(1 + 2u) (with room: ≤ 8u·(1 + 2^-40)
 ///   and 11u·(1 + 2^-40)), the computed side s̃ − 1 is within w·(s̃ + 1) + w² of the exact
 ///   p*_x² + p*_y² − 1; w = fl(8u(1 + 2^-39)·a + 19u(1 + 2^-39)) and the margin's two FMAs,
-///   each rounding down by at most a factor 1 − u, stay above it. The exact point is inside
-///   the closed disk when the computed side is below minus the margin, outside when above.
-///   NaN or ∞ anywhere makes the margin or the side NaN or ∞: undecided. This margin waits
+///   each rounding down by at most a factor 1 − u (two roundings, (1 − u)², without FMA),
+///   stay above it. The exact point is inside the closed disk when the computed side is below
+///   minus the margin, outside when above. NaN or ∞ anywhere makes the margin or the side NaN
+///   or ∞: undecided. This margin waits
 ///   for nothing but the origin's components; near the rim it is about 2·(8u·a + 19u). Until
 ///   2026-12-24 the margin was built from t̃'s and the direction's magnitudes and each |p̃_i|
 ///   (about 2·(u·a + 4u·|t̃|·b)·(|p̃_x| + |p̃_y|) + 6u ≈ 14u·a + 17u near the rim, and about
-///   eleven more operations): measured below and in docs/performance.md.
+///   eleven more operations): measured below and in docs/performance.md. The margin is formed
+///   as w·s̃ + (w + w²), its second term before the squares are, so one FMA follows them.
 /// `rayform bench --primitive P --seconds 1`, two rounds interleaved with the build before
 /// (certified ns; fast 2.4–2.9 for the plane, 3.5–4.2 for the disk): plane identity 4.2 →
 /// 4.0–4.5, translation 4.9 → 4.3–4.6, disk identity 7.7 → 6.7–6.9, translation 9.4 → 7.5.
@@ -426,7 +428,8 @@ template <class Shape>
 /// whole-suite runs, certified/fast): plane identity 1.60 → 1.31–1.32, translation 1.51 →
 /// 1.28–1.30, disk identity 1.87–1.89 → 1.73–1.78, translation 1.84–1.85 → 1.64–1.69; and
 /// with v_z's test off the hit's path (four more): plane identity 1.27–1.30, translation
-/// 1.21–1.25 (each step's own numbers in docs/performance.md).
+/// 1.21–1.25; with the rim margin from the origin alone (two more): disk identity 1.80 →
+/// 1.37, translation 1.73 → 1.34 (each step's own numbers in docs/performance.md).
 /// NaN, ∞, and a t̃ or rim too close to call go on to the static filter: false.
 template <bool Disk>
 RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, CertifiedAnswer& answer) {
@@ -459,7 +462,8 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
     const double w = fast_mul_add(8 * u * (1 + 0x1p-39), a, 19 * u * (1 + 0x1p-39));
     const double squares = p.x() * p.x() + p.y() * p.y();
     const double side = squares - 1;
-    const double e_side = fast_mul_add(w, w, fast_mul_add(w, squares, w));
+    const double w_plus = fast_mul_add(w, w, w);  // w + w², not waiting for the point
+    const double e_side = fast_mul_add(w, squares, w_plus);
     if (side > e_side) return true;  // outside the rim: a miss
     if (!(side < -e_side)) return false;
   }
