@@ -843,6 +843,30 @@ TEST_CASE("Certified, the plane's and the disk's identity and translation path: 
   }
 }
 
+namespace {
+
+/// How many of a test's disk rays certified_axis_crossing decided, and how.
+struct AxisCounts {
+  long cases = 0, decided = 0, hits = 0, misses = 0;
+};
+
+/// One disk ray under `m` through detail::certified_axis_crossing alone: when it decides, the
+/// decision must be the reference's and its enclosure hold (check_decided_answer).
+void check_axis_disk_ray(int id, const Transform& m, const Ray& ray, AxisCounts& n) {
+  ++n.cases;
+  CertifiedAnswer a;
+  if (!detail::certified_axis_crossing<true>(m, ray, a)) return;
+  ++n.decided;
+  const cases::Case c{nlohmann::json(id), cases::AnyShape(Disk{}), m, ray};
+  if (check_decided_answer<Disk>(c, a)) {
+    ++n.hits;
+  } else {
+    ++n.misses;
+  }
+}
+
+}  // namespace
+
 TEST_CASE("Certified, the disk's identity and translation path: rims reached from the axis", "[certified][reference]") {
   // Origins on the disk's axis (the rim bound's origin term u·max|õ_i| is then zero) at
   // heights from 2^-4 to 2^30, rays aimed within 64 ulps of the rim, so that what decides is
@@ -854,7 +878,7 @@ TEST_CASE("Certified, the disk's identity and translation path: rims reached fro
   std::mt19937_64 rng(20261224);
   std::uniform_real_distribution<double> unit(-1, 1);
   std::uniform_int_distribution<int> rim_ulps(-64, 64);
-  long cases = 0, decided = 0, hits = 0, misses = 0;
+  AxisCounts n;
   for (int i = 0; i < 8000; ++i) {
     const bool translated = i % 2 == 1;
     // Translations by small integers, so that the object origin o − c stays on the axis exactly.
@@ -869,25 +893,16 @@ TEST_CASE("Certified, the disk's identity and translation path: rims reached fro
     const Eigen::Vector3d target = centre + Eigen::Vector3d(radius * std::cos(angle), radius * std::sin(angle), 0);
     // Scaled, so that t̃ = fl(−õ_z/v_z) rounds (t = 1 exactly would carry no error into the point).
     const Ray ray{origin, (target - origin) * (1.75 + unit(rng))};
-    const cases::Case c{nlohmann::json(i), cases::AnyShape(Disk{}), m, ray};
     CAPTURE(i, centre.transpose(), ray.origin.transpose(), ray.direction.transpose());
-    ++cases;
-    CertifiedAnswer a;
-    if (!detail::certified_axis_crossing<true>(m, ray, a)) continue;
-    ++decided;
-    if (check_decided_answer<Disk>(c, a)) {
-      ++hits;
-    } else {
-      ++misses;
-    }
+    check_axis_disk_ray(i, m, ray, n);
   }
   // Coverage: both outcomes decided, and many left undecided (the rays are within the bound's
   // reach of the rim by construction). Measured: 5687 of 8000 decided, 2883 hits (7084 and
   // 3600 before the rim margin from the origin alone, 2026-12-24, which is looser here).
-  CAPTURE(cases, decided, hits, misses);
-  CHECK(hits > 1000);
-  CHECK(misses > 1000);
-  CHECK(decided < cases);
+  CAPTURE(n.cases, n.decided, n.hits, n.misses);
+  CHECK(n.hits > 1000);
+  CHECK(n.misses > 1000);
+  CHECK(n.decided < n.cases);
 }
 
 TEST_CASE("Certified, the disk's identity and translation path: a subnormal t and a direction near the largest double",
@@ -901,7 +916,7 @@ TEST_CASE("Certified, the disk's identity and translation path: a subnormal t an
   std::mt19937_64 rng(20261225);
   std::uniform_real_distribution<double> unit(-1, 1);
   std::uniform_int_distribution<int> rim_exponent(40, 52);
-  long cases = 0, decided = 0, hits = 0, misses = 0;
+  AxisCounts n;
   for (int i = 0; i < 4000; ++i) {
     const bool translated = i % 2 == 1;
     // In the plane only: a z shift would swallow the origin's height.
@@ -920,22 +935,15 @@ TEST_CASE("Certified, the disk's identity and translation path: a subnormal t an
     const double t = (0.0 - (ray.origin.z() + m.object_from_world()(2, 3))) / vz;  // the kernel's t̃
     REQUIRE(t > 0);
     REQUIRE(t < 0x1p-1022);  // the premise: subnormal
-    const cases::Case c{nlohmann::json(i), cases::AnyShape(Disk{}), m, ray};
     CAPTURE(i, centre.transpose(), ray.origin.transpose(), ray.direction.transpose());
-    ++cases;
-    CertifiedAnswer a;
-    if (!detail::certified_axis_crossing<true>(m, ray, a)) continue;
-    ++decided;
-    if (check_decided_answer<Disk>(c, a)) {
-      ++hits;
-    } else {
-      ++misses;
-    }
+    check_axis_disk_ray(i, m, ray, n);
   }
-  CAPTURE(cases, decided, hits, misses);
-  CHECK(hits > 500);
-  CHECK(misses > 500);
-  CHECK(decided < cases);
+  // Coverage: both outcomes decided, some left undecided. Measured: 2190 of 4000 decided,
+  // 1114 hits.
+  CAPTURE(n.cases, n.decided, n.hits, n.misses);
+  CHECK(n.hits > 500);
+  CHECK(n.misses > 500);
+  CHECK(n.decided < n.cases);
 }
 
 TEST_CASE("Certified, the box under identity and translation: the filter's own radius, right decisions",
