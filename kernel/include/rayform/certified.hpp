@@ -372,6 +372,24 @@ template <class Shape>
                                                                      const Ray& ray) {
   return certified_by_balls(prepared, ray);
 }
+/// The axis path's hit into the answer, its fields written in place (optional::emplace, then
+/// each member). `answer.hit = Hit{...}` built the Hit in a temporary on the stack and copied
+/// it into the optional, and GCC 12 kept both sets of stores on the hit's path. Four rounds of
+/// `rayform bench --primitive P --seconds 1`, interleaved with the build before,
+/// certified/fast: disk identity 1.34–1.39 → 1.10–1.25, translation 1.32–1.40 → 1.10–1.27,
+/// plane identity 1.26–1.27 → 1.05–1.14, translation 1.22–1.24 → 1.09–1.13. On the other
+/// paths it was slower (the same bench, three rounds: the sphere's linear rows 1.30–1.31 →
+/// 1.42–1.47, the disk's through certified_planar_crossing 1.07–1.08 → 1.16–1.17), so they
+/// keep the assignment (docs/performance.md).
+RAYFORM_INLINE void set_hit(CertifiedAnswer& answer, double t, const Eigen::Vector3d& point,
+                            const Eigen::Vector3d& normal, const Eigen::Vector3d& object_point) {
+  Hit& hit = answer.hit.emplace();
+  hit.t = t;
+  hit.point = point;
+  hit.normal = normal;
+  hit.object_point = object_point;
+}
+
 /// The plane and the disk under an identity or translation transform, decided on the fast
 /// kernel's own arithmetic with a few bounds, before the static filter (which would first
 /// form the object ray's radii from the prepared bound, and return its result through
@@ -469,7 +487,7 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
   }
   answer.t_lo = lo;
   answer.t_hi = hi;
-  answer.hit = Hit{t, at(ray, t), Eigen::Vector3d::UnitZ(), p};
+  set_hit(answer, t, at(ray, t), Eigen::Vector3d::UnitZ(), p);
   return true;
 }
 
