@@ -830,10 +830,11 @@ TEST_CASE("Certified, the plane's and the disk's identity and translation path: 
     }
     // Coverage: most cases decided here, both outcomes, hits under translation; and some left
     // to the static filter (a bound that decided everything would be suspect on these rays).
-    // Measured: 10 269 of 12 000 plane and 9272 of 12 000 disk rays decided, 6672 and 2558 hits,
-    // 3306 and 1360 of them translated (10 408, 9716, 6724, 2729, 3358 and 1420 before the one
+    // Measured: 10 269 of 12 000 plane and 9270 of 12 000 disk rays decided, 6672 and 2556 hits,
+    // 3306 and 1358 of them translated (10 408, 9716, 6724, 2729, 3358 and 1420 before the one
     // radius of certified_axis_crossing, 3u·|t̃| rather than place()'s 2u·|t̃| under translation;
-    // the disk's 9577, 2710 and 1401 before its rim margin from the origin alone, 2026-12-24).
+    // the disk's 9577, 2710 and 1401 before its rim margin from the origin alone, 2026-12-24,
+    // and 9272, 2558 and 1360 before its inside test against fl(1 − 2w)).
     CAPTURE(disk, cases, decided, hits, misses, translated_hits);
     CHECK(decided > cases / 2);
     CHECK(decided < cases);
@@ -938,8 +939,9 @@ TEST_CASE("Certified, the disk's identity and translation path: a subnormal t an
     CAPTURE(i, centre.transpose(), ray.origin.transpose(), ray.direction.transpose());
     check_axis_disk_ray(i, m, ray, n);
   }
-  // Coverage: both outcomes decided, some left undecided. Measured: 2190 of 4000 decided,
-  // 1114 hits.
+  // Coverage: both outcomes decided, some left undecided. Measured: 2186 of 4000 decided,
+  // 1110 hits (2190 and 1114 before the inside test against fl(1 − 2w), whose threshold
+  // rounded to nearest can fall on the very s̃ of a ray aimed at the rim).
   CAPTURE(n.cases, n.decided, n.hits, n.misses);
   CHECK(n.hits > 500);
   CHECK(n.misses > 500);

@@ -431,9 +431,15 @@ RAYFORM_INLINE void set_hit(CertifiedAnswer& answer, double t, const Eigen::Vect
 ///   and 11u·(1 + 2^-40)), the computed side s̃ − 1 is within w·(s̃ + 1) + w² of the exact
 ///   p*_x² + p*_y² − 1; w = fl(8u(1 + 2^-39)·a + 19u(1 + 2^-39)) and the margin's two FMAs,
 ///   each rounding down by at most a factor 1 − u (two roundings, (1 − u)², without FMA),
-///   stay above it. The exact point is inside the closed disk when the computed side is below
-///   minus the margin, outside when above. NaN or ∞ anywhere makes the margin or the side NaN
-///   or ∞: undecided. This margin waits
+///   stay above it. The exact point is outside the closed disk when the computed side is
+///   above the margin. It is inside when s̃ < fl(1 − 2w): for a double s̃, s̃ < fl(x) gives
+///   s̃ < x (rounding to nearest), the bound holds for s̃ − 1 itself (one rounding fewer than
+///   the computed side), and then p*_x² + p*_y² ≤ s̃ + w·(s̃ + 1) + w² < 1 − 2w + w·(2 − 2w)
+///   + w² = 1 − w². That test is the first, on the hit's path, and waits for nothing after
+///   the squares (it is less decisive than the side below minus the margin, whose threshold
+///   is (1 − w − w²)/(1 + w) = 1 − 2w + w² + O(w³), by about w², a fraction w of the margin
+///   itself). NaN or ∞ anywhere makes
+///   the margin, the threshold or the side NaN or ∞: undecided. This margin waits
 ///   for nothing but the origin's components; near the rim it is about 2·(8u·a + 19u). Until
 ///   2026-12-24 the margin was built from t̃'s and the direction's magnitudes and each |p̃_i|
 ///   (about 2·(u·a + 4u·|t̃|·b)·(|p̃_x| + |p̃_y|) + 6u ≈ 14u·a + 17u near the rim, and about
@@ -447,7 +453,10 @@ RAYFORM_INLINE void set_hit(CertifiedAnswer& answer, double t, const Eigen::Vect
 /// 1.28–1.30, disk identity 1.87–1.89 → 1.73–1.78, translation 1.84–1.85 → 1.64–1.69; and
 /// with v_z's test off the hit's path (four more): plane identity 1.27–1.30, translation
 /// 1.21–1.25; with the rim margin from the origin alone (two more): disk identity 1.80 →
-/// 1.37, translation 1.73 → 1.34 (each step's own numbers in docs/performance.md).
+/// 1.37, translation 1.73 → 1.34; with the hit written in place (set_hit, four rounds of
+/// `--primitive P`): disk identity 1.34–1.39 → 1.10–1.25, translation 1.32–1.40 → 1.10–1.27;
+/// and the rim's inside test first (five more): disk identity 1.24–1.26 → 1.22–1.23,
+/// translation 1.19–1.26 → 1.16–1.34, noisy (each step's own numbers in docs/performance.md).
 /// NaN, ∞, and a t̃ or rim too close to call go on to the static filter: false.
 template <bool Disk>
 RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, CertifiedAnswer& answer) {
@@ -479,11 +488,13 @@ RAYFORM_INLINE bool certified_axis_crossing(const Transform& m, const Ray& ray, 
     const double a = std::max(std::abs(ox), std::abs(oy));
     const double w = fast_mul_add(8 * u * (1 + 0x1p-39), a, 19 * u * (1 + 0x1p-39));
     const double squares = p.x() * p.x() + p.y() * p.y();
-    const double side = squares - 1;
-    const double w_plus = fast_mul_add(w, w, w);  // w + w², not waiting for the point
-    const double e_side = fast_mul_add(w, squares, w_plus);
-    if (side > e_side) return true;  // outside the rim: a miss
-    if (!(side < -e_side)) return false;
+    // Inside first, against fl(1 − 2w), which waits for nothing after the squares.
+    if (!(squares < 1 - 2 * w)) {
+      const double side = squares - 1;
+      const double w_plus = fast_mul_add(w, w, w);  // w + w², not waiting for the point
+      const double e_side = fast_mul_add(w, squares, w_plus);
+      return side > e_side;  // outside the rim: a miss; else undecided
+    }
   }
   answer.t_lo = lo;
   answer.t_hi = hi;
