@@ -438,12 +438,12 @@ RAYFORM_INLINE void set_hit(CertifiedAnswer& answer, double t, const Eigen::Vect
 ///   + w² = 1 − w². That test is the first, on the hit's path, and waits for nothing after
 ///   the squares (it is less decisive than the side below minus the margin, whose threshold
 ///   is (1 − w − w²)/(1 + w) = 1 − 2w + w² + O(w³), by about w², a fraction w of the margin
-///   itself). NaN or ∞ anywhere makes
-///   the margin, the threshold or the side NaN or ∞: undecided. This margin waits
-///   for nothing but the origin's components; near the rim it is about 2·(8u·a + 19u). Until
-///   2026-12-24 the margin was built from t̃'s and the direction's magnitudes and each |p̃_i|
-///   (about 2·(u·a + 4u·|t̃|·b)·(|p̃_x| + |p̃_y|) + 6u ≈ 14u·a + 17u near the rim, and about
-///   eleven more operations): measured below and in docs/performance.md. The margin is formed
+///   itself). NaN or ∞ anywhere makes the margin, the threshold or the side NaN or ∞:
+///   undecided. This margin waits for nothing but the origin's components; near the rim it
+///   is about 2·(8u·a + 19u). Until 2026-12-24 the margin was built from t̃'s and the
+///   direction's magnitudes and each |p̃_i| (about 2·(u·a + 4u·|t̃|·b)·(|p̃_x| + |p̃_y|) + 6u
+///   ≈ 14u·a + 17u near the rim, and about eleven more operations): measured below and in
+///   docs/performance.md. The margin is formed
 ///   as w·s̃ + (w + w²), its second term before the squares are, so one FMA follows them.
 /// `rayform bench --primitive P --seconds 1`, two rounds interleaved with the build before
 /// (certified ns; fast 2.4–2.9 for the plane, 3.5–4.2 for the disk): plane identity 4.2 →
