@@ -443,8 +443,8 @@ RAYFORM_INLINE void set_hit(CertifiedAnswer& answer, double t, const Eigen::Vect
 ///   is about 2·(8u·a + 19u). Until 2026-12-24 the margin was built from t̃'s and the
 ///   direction's magnitudes and each |p̃_i| (about 2·(u·a + 4u·|t̃|·b)·(|p̃_x| + |p̃_y|) + 6u
 ///   ≈ 14u·a + 17u near the rim, and about eleven more operations): measured below and in
-///   docs/performance.md. The margin is formed
-///   as w·s̃ + (w + w²), its second term before the squares are, so one FMA follows them.
+///   docs/performance.md. The margin is formed as w·s̃ + (w + w²), its second term before
+///   the squares are, so one FMA follows them.
 /// `rayform bench --primitive P --seconds 1`, two rounds interleaved with the build before
 /// (certified ns; fast 2.4–2.9 for the plane, 3.5–4.2 for the disk): plane identity 4.2 →
 /// 4.0–4.5, translation 4.9 → 4.3–4.6, disk identity 7.7 → 6.7–6.9, translation 9.4 → 7.5.
