@@ -31,10 +31,14 @@ void check_filter_case(const cases::Case& c, bool benign, FilterCounts& n) {
   const Ray object_ray = to_object_space(m, c.ray);
   const detail::ObjectRayRadii r = detail::radii(c.ray, bound);
   const Shape& shape = std::get<Shape>(c.shape);
-  // The sphere's filter as the certified query runs it, on its instance's constants.
+  // The sphere's filter as the certified query runs it, on its instance's constants, and the
+  // cylinder's on its instance's relative radii under linear transforms (the world ray's
+  // radii under the others).
   detail::StaticFilter f;
   if constexpr (std::is_same_v<Shape, Sphere>) {
     f = detail::sphere_static_filter(object_ray, certify(Instance{shape, m}).filter);
+  } else if constexpr (std::is_same_v<Shape, Cylinder>) {
+    f = detail::cylinder_static_filter(object_ray, r.origin, r.direction, r.origin, certify(Instance{shape, m}).filter);
   } else {
     f = detail::static_filter(shape, object_ray, r.origin, r.direction);
   }
@@ -591,7 +595,43 @@ TEST_CASE("Certified, the relative form of the object-ray bound holds for the ex
   CHECK(checked > 1500);
 }
 
-TEST_CASE("Certified, a sphere too anisotropic for the relative constants: the balls and rationals decide",
+TEST_CASE("Certified, the cylinder's relative radii hold for the exact object ray", "[certified][reference]") {
+  // detail::RelativeRadii, the cylinder filter's radii under linear transforms: for the rays of
+  // every family's cylinder cases, every component of the kernel's object ray (õ, ṽ) must be
+  // within origin_radius(õ) = origin·(‖õ‖∞ + κ) + 2^-1070 and direction_radius(ṽ) of the exact
+  // one (exact::exact_object_ray, rationals). Fails with κ dropped (checked: the translation's
+  // rounding in σ_o is then missing for origins near the object's centre).
+  long checked = 0;
+  for (const std::string& family : cases::suite_names()) {
+    for (const cases::Case& c : cases::suite_cases(family, "cylinder", 400, 20261225)) {
+      const Transform& m = c.transform;
+      const detail::RelativeRadii k = certify(Instance<Cylinder>{Cylinder{}, m}).filter;
+      if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) {
+        CHECK_FALSE(k.linear);  // their bounds are the filter's rounding terms
+        continue;
+      }
+      REQUIRE(k.linear);
+      if (!(k.origin < std::numeric_limits<double>::infinity())) continue;  // never decides
+      const Ray r = to_object_space(m, c.ray);
+      const exact::ExactRay e = exact::exact_object_ray(m, c.ray);
+      const exact::Rational ro = exact::rational(k.origin_radius(r.origin));
+      const exact::Rational rv = exact::rational(k.direction_radius(r.direction));
+      CAPTURE(family, c.id);
+      for (int i = 0; i < 3; ++i) {
+        const exact::Rational d_o = exact::rational(r.origin[i]) - e.o[i], dv = exact::rational(r.direction[i]) - e.v[i];
+        REQUIRE(d_o <= ro);
+        REQUIRE(-d_o <= ro);
+        REQUIRE(dv <= rv);
+        REQUIRE(-dv <= rv);
+      }
+      ++checked;
+    }
+  }
+  CAPTURE(checked);
+  CHECK(checked > 1500);
+}
+
+TEST_CASE("Certified, a sphere and a cylinder too anisotropic for the relative constants: the balls and rationals decide",
           "[certified][reference]") {
   // Scales 10⁻⁸, 1 and 10⁸ (κ∞ = 10¹⁶) under a rotation: the bound's α·‖A‖∞ is far above 1/2,
   // so the sphere's filter constants cannot be formed (sphere_constants) and must never decide,
@@ -629,6 +669,33 @@ TEST_CASE("Certified, a sphere too anisotropic for the relative constants: the b
   CAPTURE(hits, misses);
   CHECK(hits > 20);
   CHECK(misses > 20);
+  // The cylinder's relative radii, formed from the same bound, are ∞ there: its filter never
+  // decides, and the query still answers right.
+  const CertifiedInstance<Cylinder> cylinder = certify(Instance<Cylinder>{Cylinder{}, m});
+  REQUIRE(cylinder.filter.linear);
+  CHECK_FALSE(cylinder.filter.origin < std::numeric_limits<double>::infinity());
+  long cylinder_hits = 0;
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Vector3d target_object(unit(random), unit(random), unit(random));
+    const Eigen::Vector3d target = m.world_from_object().topLeftCorner<3, 3>() * target_object +
+                                   m.world_from_object().topRightCorner<3, 1>();
+    const Eigen::Vector3d origin = target + 3e8 * Eigen::Vector3d(unit(random), unit(random), unit(random));
+    const Ray ray{origin, target - origin};
+    const Ray object_ray = to_object_space(m, ray);
+    CHECK(detail::cylinder_static_filter(object_ray, 0, 0, 0, cylinder.filter).outcome ==
+          detail::StaticFilter::Outcome::undecided);
+    const CertifiedAnswer a = intersect_certified(cylinder, ray);
+    const auto exact = cases::exact_answer(cases::Case{nlohmann::json(i), Cylinder{}, m, ray});
+    CAPTURE(i, ray.origin.transpose(), ray.direction.transpose());
+    REQUIRE(a.hit.has_value() == exact.hit.has_value());
+    if (!exact.hit) continue;
+    ++cylinder_hits;
+    REQUIRE(a.t_lo <= exact.hit->t_floor);
+    REQUIRE(a.t_hi >= exact.hit->t_ceil);
+  }
+  // Coverage: rays toward points of the cylinder's bounding cube (all 50 hit with this seed).
+  CAPTURE(cylinder_hits);
+  CHECK(cylinder_hits > 10);
 }
 
 TEST_CASE("Certified, the sphere's, the cylinder's and the cone's filters under translation: right for every origin within u·|õ_i|",
@@ -725,6 +792,104 @@ TEST_CASE("Certified, the cone's filter on an exact object ray: right on every f
     }
   }
   // Coverage: both outcomes decided often (1185 hits and 740 misses with this seed).
+  CAPTURE(hits, misses);
+  CHECK(hits > 300);
+  CHECK(misses > 300);
+}
+
+TEST_CASE("Certified, the cylinder's discriminant bound on exact rays grazing the side from afar",
+          "[certified][reference]") {
+  // cylinder_static_filter under the identity (r_o = r_v = 0), where E_D is the roundings'
+  // alone, over the kernel's own |w̃| (static_filter.hpp): lines passing 1 ± 2^-1 to 1 ± 2^-52
+  // from the axis at a height inside the slab, with origins 2^0 to 2^40 back along the line, so
+  // that w̃ = õ_x·ṽ_y − õ_y·ṽ_x cancels by up to 2^40 and its rounding, e_w·(2|w̃| + e_w), is
+  // what D̃ must be kept from; directions scaled by 2^-20 to 2^20. Each decision against the
+  // exact answer in rationals: the same hit or miss, and the enclosure around the exact t.
+  // Fails with E_D's 8u·|w̃|·n_o·n_v dropped (checked), which the families' rays do not catch;
+  // cut to 2u it passes (random rays do not reach the roundings' worst case), as it does with
+  // 3u·|w̃|², 16u²·(n_o·n_v)² or 3u of 4u·n_v² dropped.
+  std::mt19937_64 random(20261225);
+  std::uniform_real_distribution<double> unit(-1, 1), height(-0.9, 0.9);
+  std::uniform_int_distribution<int> graze_exponent(1, 52), back(0, 40), scale(-20, 20);
+  std::bernoulli_distribution above(0.5);
+  long hits = 0, misses = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double dx = unit(random), dy = unit(random), dz = unit(random);
+    const Eigen::Vector3d d = Eigen::Vector3d(dx, dy, dz).normalized();
+    const double across = std::hypot(d.x(), d.y());
+    if (across < 0.05) continue;  // nearly along the axis: no side to graze
+    const double h = 1 + (above(random) ? 1 : -1) * std::ldexp(1.0, -graze_exponent(random));
+    const double z = height(random);
+    const Eigen::Vector3d closest(-h * d.y() / across, h * d.x() / across, z);
+    const Ray r{closest - std::ldexp(1.0, back(random)) * d, std::ldexp(1.0, scale(random)) * d};
+    const detail::StaticFilter f = detail::cylinder_static_filter(r, 0, 0, 0);
+    if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
+    const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
+    ++(hit ? hits : misses);
+    exact::ExactRay exact_ray;
+    for (int k = 0; k < 3; ++k) {
+      exact_ray.o[k] = exact::rational(r.origin[k]);
+      exact_ray.v[k] = exact::rational(r.direction[k]);
+    }
+    const exact::ExactAnswer e = exact::answer(Cylinder{}, exact_ray, r);
+    CAPTURE(i, r.origin.transpose(), r.direction.transpose(), hit, f.t, f.error);
+    REQUIRE(e.hit == hit);
+    if (!hit) continue;
+    const detail::Enclosure enclosed = detail::filter_enclosure<Cylinder>(f);
+    REQUIRE(enclosed.lo <= e.t_lo);
+    REQUIRE(enclosed.hi >= e.t_hi);
+  }
+  CAPTURE(hits, misses);
+  CHECK(hits > 1000);
+  CHECK(misses > 1000);
+}
+
+TEST_CASE("Certified, the cylinder's filter holds for every object ray within the radii", "[certified][reference]") {
+  // cylinder_static_filter alone with radii r_o, r_v (the input parts of E_a, E_b, E_c, E_D and
+  // the slab's), on lines grazing the side as above (1 ± 2^-1 to 1 ± 2^-30 from the axis,
+  // origins 2^0 to 2^20 back) or passing 0 to 0.9 from it, with r_o and r_v from 0 to 2^-12 of
+  // ‖õ‖∞ and ‖ṽ‖∞. Every exact ray within the radii must get the decided answer (exact::answer
+  // in rationals at the 64 corners of the box |o_i − õ_i| ≤ r_o, |v_i − ṽ_i| ≤ r_v and 8 points
+  // drawn inside it): the same hit or miss, and the enclosure around its t. Fails with E_D's
+  // input part taken without 2|w̃|, or E_c's input part dropped (checked), which no other test
+  // catches; not with E_a's dropped, E_b's halved or E_D's 5u·n_o·n_v dropped (each within the
+  // slack of the terms beside it on these rays).
+  std::mt19937_64 random(20261225);
+  std::uniform_real_distribution<double> unit(-1, 1), height(-0.9, 0.9), through(0, 0.9);
+  std::uniform_int_distribution<int> graze_exponent(1, 30), back(0, 20), relative(12, 55);
+  std::bernoulli_distribution above(0.5), grazing(0.7), exact_origin(0.2), exact_direction(0.2);
+  long hits = 0, misses = 0;
+  for (int i = 0; i < 2500; ++i) {
+    const double dx = unit(random), dy = unit(random), dz = unit(random);
+    const Eigen::Vector3d d = Eigen::Vector3d(dx, dy, dz).normalized();
+    const double across = std::hypot(d.x(), d.y());
+    if (across < 0.05) continue;
+    const double h = grazing(random) ? 1 + (above(random) ? 1 : -1) * std::ldexp(1.0, -graze_exponent(random))
+                                     : through(random);
+    const Eigen::Vector3d closest(-h * d.y() / across, h * d.x() / across, height(random));
+    const Ray r{closest - std::ldexp(1.0, back(random)) * d, d};
+    const double ro = exact_origin(random) ? 0.0 : std::ldexp(r.origin.cwiseAbs().maxCoeff(), -relative(random));
+    const double rv = exact_direction(random) ? 0.0 : std::ldexp(r.direction.cwiseAbs().maxCoeff(), -relative(random));
+    const detail::StaticFilter f = detail::cylinder_static_filter(r, ro, rv, ro);
+    if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
+    const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
+    ++(hit ? hits : misses);
+    const detail::Enclosure enclosed = detail::filter_enclosure<Cylinder>(f);
+    CAPTURE(i, r.origin.transpose(), r.direction.transpose(), ro, rv, hit, f.t, f.error);
+    const auto check = [&](const exact::Rational (&eo)[3], const exact::Rational (&ev)[3]) {
+      exact::ExactRay exact_ray;
+      for (int k = 0; k < 3; ++k) {
+        exact_ray.o[k] = eo[k];
+        exact_ray.v[k] = ev[k];
+      }
+      const exact::ExactAnswer e = exact::answer(Cylinder{}, exact_ray, r);
+      REQUIRE(e.hit == hit);
+      if (!hit) return;
+      REQUIRE(enclosed.lo <= e.t_lo);
+      REQUIRE(enclosed.hi >= e.t_hi);
+    };
+    for_exact_rays_within(r.origin, r.direction, ro, rv, random, check);
+  }
   CAPTURE(hits, misses);
   CHECK(hits > 300);
   CHECK(misses > 300);

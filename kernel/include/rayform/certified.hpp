@@ -220,11 +220,13 @@ template <class Shape>
 using FaceNormals =
     std::conditional_t<k_axial_face<Shape>, Eigen::Vector3d,
                        std::conditional_t<std::is_same_v<Shape, Box>, std::array<Eigen::Vector3d, 3>, NoFaceNormal>>;
-/// The sphere's static-filter constants (detail::SphereFilterConstants); nothing for other shapes.
+/// The sphere's static-filter constants (detail::SphereFilterConstants) and the cylinder's
+/// relative radii (detail::RelativeRadii); nothing for other shapes.
 struct NoFilterConstants {};
 template <class Shape>
-using FilterConstants =
-    std::conditional_t<std::is_same_v<Shape, Sphere>, detail::SphereFilterConstants, NoFilterConstants>;
+using FilterConstants = std::conditional_t<
+    std::is_same_v<Shape, Sphere>, detail::SphereFilterConstants,
+    std::conditional_t<std::is_same_v<Shape, Cylinder>, detail::RelativeRadii, NoFilterConstants>>;
 template <class Shape>
 struct CertifiedInstance {
   Instance<Shape> instance;
@@ -264,6 +266,21 @@ inline SphereFilterConstants sphere_relative_constants(const Transform& m, const
   return r ? sphere_filter_constants(r->rho_o, r->sigma_o, r->rho_v) : sphere_undecided_constants();
 }
 
+/// The cylinder's radius constants: none for the identity and a translation (their bounds are
+/// folded into the filter's rounding terms), the relative form's for the others, radii of ∞
+/// (never deciding) where it cannot be formed.
+inline RelativeRadii cylinder_constants(const Transform& m, const ObjectRayBound& bound) {
+  if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) return {};
+  const RelativeRadii undecided = relative_radius_constants(0, 0, 0);
+  if (!bound.valid) return undecided;  // the query goes to the fallback anyway
+  try {
+    const std::optional<RelativeRayBound> r = relative_ray_bound(m, bound);
+    return r ? relative_radius_constants(r->rho_o, r->sigma_o, r->rho_v) : undecided;
+  } catch (const Undecided&) {
+    return undecided;  // a NaN in the intervals (an overflowed norm)
+  }
+}
+
 inline SphereFilterConstants sphere_constants(const Transform& m, const ObjectRayBound& bound) {
   if (m.kind() == TransformKind::identity) return {};
   if (m.kind() == TransformKind::translation) return sphere_translation_constants();
@@ -287,6 +304,9 @@ CertifiedInstance<Shape> certify(const Instance<Shape>& instance) {
     }
   } else if constexpr (std::is_same_v<Shape, Sphere>) {
     prepared.filter = detail::sphere_constants(m, prepared.bound);
+  }
+  if constexpr (std::is_same_v<Shape, Cylinder>) {
+    prepared.filter = detail::cylinder_constants(m, prepared.bound);
   }
   return prepared;
 }
@@ -618,14 +638,14 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
     if constexpr (std::is_same_v<Shape, Sphere>) {
       f = detail::sphere_static_filter(object_ray, prepared.filter);
     } else if constexpr (std::is_same_v<Shape, Cylinder>) {
-      // Under a translation no radii: the filter's rounding terms also cover an exact origin
-      // within u·|õ_i| of the kernel's õ = fl(o + x) in each component, with x = −c exactly
-      // and the direction exact (static_filter.hpp). Certified/fast in rayform bench: the
-      // cylinder's translation row 1.74 → 1.64 (docs/accuracy.md).
+      // No radii under any transform: under a translation the filter's rounding terms also
+      // cover an exact origin within u·|õ_i| of the kernel's õ = fl(o + x) in each component,
+      // with x = −c exactly and the direction exact, and its slab takes u·|õ_z| (certified/fast
+      // in rayform bench: the translation row 1.74 → 1.64); under a linear transform the
+      // instance's relative radii (RelativeRadii) replace the world ray's (docs/accuracy.md).
       const bool translated = m.kind() == TransformKind::translation;
-      const detail::ObjectRayRadii radii = translated ? detail::ObjectRayRadii{} : detail::radii(ray, prepared.bound);
-      const double slab_ro = translated ? detail::k_filter_u * std::abs(object_ray.origin.z()) : radii.origin;
-      f = detail::cylinder_static_filter(object_ray, radii.origin, radii.direction, slab_ro);
+      const double slab_ro = translated ? detail::k_filter_u * std::abs(object_ray.origin.z()) : 0.0;
+      f = detail::cylinder_static_filter(object_ray, 0, 0, slab_ro, prepared.filter);
     } else if constexpr (std::is_same_v<Shape, Cone>) {
       // Under a translation no radii, as the cylinder's: the filter's bounds for a translated
       // origin (static_filter.hpp). Until 2026-12-24 the box's radius u·‖õ‖∞, whose input

@@ -685,25 +685,82 @@ RAYFORM_INLINE StaticFilter span_filter(const Ray& r, BoundedCrossing side_in, B
   return out;
 }
 
+/// The cylinder filter's radii under a linear transform (rigid, similarity, affine), in
+/// relative form: r_o = origin·(‖õ‖∞ + κ) and r_v = direction·‖ṽ‖∞ from the kernel's own
+/// object ray, whose magnitudes the filter takes anyway, where they were the world ray's
+/// ∞-norms times the prepared bound (`radii`, two more norms and two widenings a ray) until
+/// 2026-12-25. The error model is the sphere's (sphere_filter_constants, docs/accuracy.md):
+/// every component of õ within ρ_o·‖õ‖∞ + σ_o of the exact object ray's, every component of ṽ
+/// within ρ_v·‖ṽ‖∞, which with κ ≥ σ_o/ρ_o is ρ_o·(‖õ‖∞ + κ). certify forms the constants
+/// once (relative_radius_constants), each with the safety factor, which covers the radii's two
+/// roundings each; both radii add 2^-1070 (as `widen` does) for a product that underflows.
+/// `linear` says whether they apply: false for the identity and a translation, whose bounds
+/// are folded into the rounding terms.
+struct RelativeRadii {
+  bool linear = false;
+  double origin = 0, kappa = 0, direction = 0;
+  RAYFORM_INLINE double origin_radius(const Eigen::Vector3d& o) const {
+    return origin * (largest(o) + kappa) + 0x1p-1070;
+  }
+  RAYFORM_INLINE double direction_radius(const Eigen::Vector3d& v) const {
+    return direction * largest(v) + 0x1p-1070;
+  }
+  /// ‖x‖∞, by components (the filter has their magnitudes at hand).
+  RAYFORM_INLINE static double largest(const Eigen::Vector3d& x) {
+    return std::max(std::max(std::abs(x.x()), std::abs(x.y())), std::abs(x.z()));
+  }
+};
+
+/// The constants above for ρ_o, σ_o, ρ_v (upper bounds, as sphere_filter_constants takes
+/// them), in outward-rounded intervals; ρ_o must be positive (a linear transform's is at least
+/// 5u·‖X‖∞·‖A‖∞), else, as for ∞ or NaN, the radii are ∞ and the filter never decides.
+inline RelativeRadii relative_radius_constants(double rho_o, double sigma_o, double rho_v) {
+  RelativeRadii k;
+  k.linear = true;
+  if (!(rho_o > 0 && sigma_o >= 0 && rho_v >= 0)) {
+    k.origin = k.kappa = k.direction = k_infinity;
+    return k;
+  }
+  const Interval safety(k_filter_safety);
+  const auto upper = [](const Interval& x) {
+    return x.hi >= 0 ? x.hi : k_infinity;  // NaN: never decides
+  };
+  k.origin = upper(safety * Interval(rho_o));
+  k.kappa = upper(Interval(sigma_o) / Interval(rho_o));
+  k.direction = upper(safety * Interval(rho_v));
+  return k;
+}
+
 /// The cylinder's static filter: the solid x² + y² ≤ 1 cut by the slab (span_filter).
 /// - The side's quadratic in x, y is the sphere's in two dimensions, with the same bounds over
-///   the xy 1-norms n_o, n_v: E_a = (2n_v + d_v)·d_v + 3u·ã, E_b = d_o·n_v + (n_o + d_o)·d_v +
-///   4u·n_o·n_v, E_c = (2n_o + d_o)·d_o + 6u·n_o² + 4u, E_D = E_a-input + (2n_o·n_v + Δw)·Δw +
-///   8u·n_v² + 10u·(n_o·n_v)² (the roundings: ã two products and a sum, the cross product two
-///   and a difference, its square one more, the subtraction one, within gamma(6) of n_v² +
-///   (n_o·n_v)²; b̃ gamma(3) of n_o·n_v, c̃ gamma(4) of n_o² + 1).
-/// - The terms in u beyond the roundings' (u·n_o·n_v in E_b, 2u·n_o² in E_c, 2u·(n_o·n_v)² in
-///   E_D) are the same bounds for an exact direction and an exact origin within u·|õ_i| of õ_i,
-///   a translation's object ray (called with r_o = r_v = 0), as the sphere's: b̃ and the cross
-///   product move by u·n_o·n_v at most, c̃ by (2u + u²)·n_o², the cross product's square by
-///   (2u + u²)·(n_o·n_v)²; the slab's crossings then take `slab_ro` = u·|õ_z| for r_o. For the
-///   other transforms they are slack, and slab_ro is r_o.
+///   the xy 1-norms n_o, n_v: E_a = (2n_v + d_v)·d_v + 3u·ã, E_b = Δw + 4u·n_o·n_v, E_c =
+///   (2n_o + d_o)·d_o + 6u·n_o² + 4u, with d_o = 2r_o, d_v = 2r_v and Δw = d_o·n_v + n_o·d_v +
+///   d_o·d_v, which bounds both b̃'s and the cross product's move from the exact ray (the
+///   roundings: ã two products and a sum, b̃ gamma(3) of n_o·n_v, c̃ gamma(4) of n_o² + 1).
+/// - E_D over the kernel's own W = |w̃|, w̃ = fl(fl(õ_x·ṽ_y) − fl(õ_y·ṽ_x)), rather than its
+///   bound n_o·n_v (docs/accuracy.md, "the cylinder's discriminant"): w̃ is within
+///   e_w = gamma(2)·n_o·n_v of the cross product w of (õ, ṽ), so |fl(w̃²) − w²| ≤ u·W² +
+///   e_w·(2W + e_w); with ã's gamma(2)·n_v² and the subtraction's u·(ã + fl(w̃²)) the roundings
+///   are within 3u·n_v² + 2u·W² + 4u·W·n_o·n_v + 4u²·(n_o·n_v)² (each with a factor 1 + O(u)),
+///   and the exact ray's w* within Δw of w: (2|w| + Δw)·Δw ≤ (2W + 5u·n_o·n_v + Δw)·Δw. On a
+///   hit W is at most about n_v (D̃ ≥ 0 means fl(w̃²) ≤ ã), so E_D is about n_o times smaller
+///   than with n_o·n_v for W: until 2026-12-25 E_D = E_a-input + (2n_o·n_v + Δw)·Δw + 8u·n_v² +
+///   10u·(n_o·n_v)².
+/// - The terms in u beyond the roundings' (u·n_o·n_v in E_b, 2u·n_o² in E_c, 2u·W·n_o·n_v +
+///   6u²·(n_o·n_v)² in E_D, all inside the multiples taken) are the same bounds for an exact
+///   direction and an exact origin within u·|õ_i| of õ_i, a translation's object ray (called
+///   with r_o = r_v = 0), as the sphere's: b̃ and the cross product move by u·n_o·n_v at most,
+///   c̃ by (2u + u²)·n_o², the cross product's square by u·n_o·n_v·(2|w| + u·n_o·n_v); the slab's
+///   crossings then take `slab_ro` = u·|õ_z| for r_o. For the other transforms they are slack.
+/// - Under a linear transform the radii come from the instance's RelativeRadii and the
+///   kernel's own õ, ṽ (`k.linear`); otherwise they are the arguments, and slab_ro is r_o.
 /// - D̃ < −E_D is a decided miss: a line that misses the infinite cylinder misses the caps,
 ///   which lie inside it. D̃ > E_D with ã ≥ 2E_a gives the solid's interval between the two
 ///   roots (bounded_roots). An exactly zero v_xy (ã = 0, r_v = 0) gives all of t or nothing,
 ///   by the sign of c̃ against E_c. Anything else is undecided.
 /// - The caps are the slab's planes (slab_span), both surfaces.
-RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, double rv, double slab_ro) {
+RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, double rv, double slab_ro,
+                                                  const RelativeRadii& k = {}) {
   using Outcome = StaticFilter::Outcome;
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   StaticFilter out;
@@ -714,7 +771,12 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   const double cross = o.x() * v.y() - o.y() * v.x();
   const double discriminant = a - cross * cross;
   const double n_o = std::abs(o.x()) + std::abs(o.y()), n_v = std::abs(v.x()) + std::abs(v.y());
-  const double d_o = 2 * ro, d_v = 2 * rv, n_ov = n_o * n_v;
+  if (k.linear) {  // a linear transform's radii, from õ and ṽ (RelativeRadii)
+    ro = k.origin_radius(o);
+    rv = k.direction_radius(v);
+    slab_ro = ro;
+  }
+  const double d_o = 2 * ro, d_v = 2 * rv, n_ov = n_o * n_v, w = std::abs(cross);
   // The input parts only where the object ray is not exact (identity: r_o = r_v = 0, and then
   // they are zero, which the compiler cannot drop from doubles). Computed always, the identity
   // row was 1.76–1.78× fast against 1.60–1.61× (three alternating `rayform bench --primitive
@@ -723,12 +785,13 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   if (ro != 0 || rv != 0) {
     const double dw = d_o * n_v + n_o * d_v + d_o * d_v;
     input_a = (2 * n_v + d_v) * d_v;
-    input_d = input_a + (2 * n_ov + dw) * dw;
+    input_d = input_a + (2 * w + 5 * u * n_ov + dw) * dw;
     input_c = (2 * n_o + d_o) * d_o;
-    input_b = d_o * n_v + (n_o + d_o) * d_v;
+    input_b = dw;
   }
   const double e_a = safety * (input_a + 3 * u * a + tiny);
-  const double e_d = safety * (input_d + (8 * u * (n_v * n_v) + 10 * u * (n_ov * n_ov)) + tiny);
+  const double rounding_d = (4 * u * (n_v * n_v) + 3 * u * (w * w)) + (8 * u * (w * n_ov) + 16 * u * u * (n_ov * n_ov));
+  const double e_d = safety * (input_d + rounding_d + tiny);
   const double c = o.x() * o.x() + o.y() * o.y() - 1;
   const double e_c = safety * (input_c + (6 * u * (n_o * n_o) + 4 * u) + tiny);
   if (a == 0) {
