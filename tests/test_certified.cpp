@@ -122,6 +122,54 @@ void for_exact_rays_within(const Eigen::Vector3d& o, const Eigen::Vector3d& v, d
   }
 }
 
+/// Requires every component of the kernel's object ray r to be within ro (origin) and rv
+/// (direction) of the exact object ray e.
+void require_within(const Ray& r, const exact::ExactRay& e, const exact::Rational& ro, const exact::Rational& rv) {
+  for (int i = 0; i < 3; ++i) {
+    const exact::Rational d_o = exact::rational(r.origin[i]) - e.o[i], dv = exact::rational(r.direction[i]) - e.v[i];
+    REQUIRE(d_o <= ro);
+    REQUIRE(-d_o <= ro);
+    REQUIRE(dv <= rv);
+    REQUIRE(-dv <= rv);
+  }
+}
+
+struct HitCounts {
+  long hits = 0, misses = 0;
+};
+
+/// `count` rays from points drawn 3·10⁸ around the prepared instance's shape toward points of
+/// its bounding cube scaled by `reach` (in world space): `filter(object_ray)` must leave each
+/// undecided, and the certified query must answer it as the exact reference does, with an
+/// enclosure that holds. Returns the hits and misses.
+template <class Shape, class Filter>
+HitCounts check_undecided_filter(const CertifiedInstance<Shape>& prepared, int count, double reach,
+                                 std::mt19937_64& random, const Filter& filter) {
+  const Transform& m = prepared.instance.world_from_object;
+  std::uniform_real_distribution<double> unit(-1, 1);
+  HitCounts n;
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector3d target_object(unit(random), unit(random), unit(random));
+    const Eigen::Vector3d target = m.world_from_object().topLeftCorner<3, 3>() * (reach * target_object) +
+                                   m.world_from_object().topRightCorner<3, 1>();
+    const Eigen::Vector3d origin = target + 3e8 * Eigen::Vector3d(unit(random), unit(random), unit(random));
+    const Ray ray{origin, target - origin};
+    CHECK(filter(to_object_space(m, ray)).outcome == detail::StaticFilter::Outcome::undecided);
+    const CertifiedAnswer a = intersect_certified(prepared, ray);
+    const auto exact = cases::exact_answer(cases::Case{nlohmann::json(i), prepared.instance.shape, m, ray});
+    CAPTURE(Shape::name, i, origin.transpose(), target.transpose());
+    REQUIRE(a.hit.has_value() == exact.hit.has_value());
+    if (!exact.hit) {
+      ++n.misses;
+      continue;
+    }
+    ++n.hits;
+    REQUIRE(a.t_lo <= exact.hit->t_floor);
+    REQUIRE(a.t_hi >= exact.hit->t_ceil);
+  }
+  return n;
+}
+
 }  // namespace
 
 TEST_CASE("Certified, exact decisions and enclosures that hold on every family of every primitive",
@@ -580,13 +628,7 @@ TEST_CASE("Certified, the relative form of the object-ray bound holds for the ex
                                  exact::rational(relative->sigma_o);
       const exact::Rational rv = exact::rational(relative->rho_v) * exact::rational(r.direction.cwiseAbs().maxCoeff());
       CAPTURE(family, c.id);
-      for (int k = 0; k < 3; ++k) {
-        const exact::Rational d_o = exact::rational(r.origin[k]) - e.o[k], dv = exact::rational(r.direction[k]) - e.v[k];
-        REQUIRE(d_o <= ro);
-        REQUIRE(-d_o <= ro);
-        REQUIRE(dv <= rv);
-        REQUIRE(-dv <= rv);
-      }
+      require_within(r, e, ro, rv);
       ++checked;
     }
   }
@@ -617,13 +659,7 @@ TEST_CASE("Certified, the cylinder's relative radii hold for the exact object ra
       const exact::Rational ro = exact::rational(k.origin_radius(r.origin));
       const exact::Rational rv = exact::rational(k.direction_radius(r.direction));
       CAPTURE(family, c.id);
-      for (int i = 0; i < 3; ++i) {
-        const exact::Rational d_o = exact::rational(r.origin[i]) - e.o[i], dv = exact::rational(r.direction[i]) - e.v[i];
-        REQUIRE(d_o <= ro);
-        REQUIRE(-d_o <= ro);
-        REQUIRE(dv <= rv);
-        REQUIRE(-dv <= rv);
-      }
+      require_within(r, e, ro, rv);
       ++checked;
     }
   }
@@ -635,68 +671,33 @@ TEST_CASE("Certified, the cylinder's relative radii hold for the exact object ra
 TEST_CASE("Certified, a sphere and a cylinder too anisotropic for the relative constants: the balls and rationals decide",
           "[certified][reference]") {
   // Scales 10⁻⁸, 1 and 10⁸ (κ∞ = 10¹⁶) under a rotation: the bound's α·‖A‖∞ is far above 1/2,
-  // so the sphere's filter constants cannot be formed (sphere_constants) and must never decide,
-  // while the query still answers every ray, right, through the balls and the rationals. The
-  // rays: from points drawn around the ellipsoid toward points drawn on and near it.
+  // so the sphere's filter constants and the cylinder's relative radii cannot be formed
+  // (sphere_constants, cylinder_constants) and their filters must never decide, while the
+  // query still answers every ray, right, through the balls and the rationals. The rays: from
+  // points drawn around the shape toward points drawn in its bounding cube (×1.2 for the
+  // sphere, on and near the ellipsoid).
   const Transform m = Transform::rotate_z(0.7) * Transform::rotate_x(0.3) * Transform::scale({1e-8, 1, 1e8});
-  const CertifiedInstance<Sphere> prepared = certify(Instance<Sphere>{Sphere{}, m});
-  REQUIRE(prepared.bound.valid);
-  CHECK_FALSE(prepared.filter.d_square < std::numeric_limits<double>::infinity());
-  CHECK_FALSE(prepared.filter.b_dot < std::numeric_limits<double>::infinity());
   std::mt19937_64 random(20261224);
-  std::uniform_real_distribution<double> unit(-1, 1);
-  long hits = 0, misses = 0;
-  for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector3d target_object(unit(random), unit(random), unit(random));
-    const Eigen::Vector3d target = m.world_from_object().topLeftCorner<3, 3>() * (1.2 * target_object) +
-                                   m.world_from_object().topRightCorner<3, 1>();
-    const Eigen::Vector3d origin = target + 3e8 * Eigen::Vector3d(unit(random), unit(random), unit(random));
-    const Ray ray{origin, target - origin};
-    const Ray object_ray = to_object_space(m, ray);
-    CHECK(detail::sphere_static_filter(object_ray, prepared.filter).outcome == detail::StaticFilter::Outcome::undecided);
-    const CertifiedAnswer a = intersect_certified(prepared, ray);
-    const auto exact = cases::exact_answer(cases::Case{nlohmann::json(i), Sphere{}, m, ray});
-    CAPTURE(i, origin.transpose(), target.transpose());
-    REQUIRE(a.hit.has_value() == exact.hit.has_value());
-    if (!exact.hit) {
-      ++misses;
-      continue;
-    }
-    ++hits;
-    REQUIRE(a.t_lo <= exact.hit->t_floor);
-    REQUIRE(a.t_hi >= exact.hit->t_ceil);
-  }
+  const CertifiedInstance<Sphere> sphere = certify(Instance<Sphere>{Sphere{}, m});
+  REQUIRE(sphere.bound.valid);
+  CHECK_FALSE(sphere.filter.d_square < std::numeric_limits<double>::infinity());
+  CHECK_FALSE(sphere.filter.b_dot < std::numeric_limits<double>::infinity());
+  const HitCounts spheres = check_undecided_filter(sphere, 200, 1.2, random, [&](const Ray& object_ray) {
+    return detail::sphere_static_filter(object_ray, sphere.filter);
+  });
   // Coverage: both outcomes (109 hits and 91 misses with this seed).
-  CAPTURE(hits, misses);
-  CHECK(hits > 20);
-  CHECK(misses > 20);
-  // The cylinder's relative radii, formed from the same bound, are ∞ there: its filter never
-  // decides, and the query still answers right.
+  CAPTURE(spheres.hits, spheres.misses);
+  CHECK(spheres.hits > 20);
+  CHECK(spheres.misses > 20);
   const CertifiedInstance<Cylinder> cylinder = certify(Instance<Cylinder>{Cylinder{}, m});
   REQUIRE(cylinder.filter.linear);
   CHECK_FALSE(cylinder.filter.origin < std::numeric_limits<double>::infinity());
-  long cylinder_hits = 0;
-  for (int i = 0; i < 50; ++i) {
-    const Eigen::Vector3d target_object(unit(random), unit(random), unit(random));
-    const Eigen::Vector3d target = m.world_from_object().topLeftCorner<3, 3>() * target_object +
-                                   m.world_from_object().topRightCorner<3, 1>();
-    const Eigen::Vector3d origin = target + 3e8 * Eigen::Vector3d(unit(random), unit(random), unit(random));
-    const Ray ray{origin, target - origin};
-    const Ray object_ray = to_object_space(m, ray);
-    CHECK(detail::cylinder_static_filter(object_ray, 0, 0, 0, cylinder.filter).outcome ==
-          detail::StaticFilter::Outcome::undecided);
-    const CertifiedAnswer a = intersect_certified(cylinder, ray);
-    const auto exact = cases::exact_answer(cases::Case{nlohmann::json(i), Cylinder{}, m, ray});
-    CAPTURE(i, ray.origin.transpose(), ray.direction.transpose());
-    REQUIRE(a.hit.has_value() == exact.hit.has_value());
-    if (!exact.hit) continue;
-    ++cylinder_hits;
-    REQUIRE(a.t_lo <= exact.hit->t_floor);
-    REQUIRE(a.t_hi >= exact.hit->t_ceil);
-  }
-  // Coverage: rays toward points of the cylinder's bounding cube (all 50 hit with this seed).
-  CAPTURE(cylinder_hits);
-  CHECK(cylinder_hits > 10);
+  const HitCounts cylinders = check_undecided_filter(cylinder, 50, 1.0, random, [&](const Ray& object_ray) {
+    return detail::cylinder_static_filter(object_ray, 0, 0, 0, cylinder.filter);
+  });
+  // Coverage: hits, at least (all 50 hit with this seed).
+  CAPTURE(cylinders.hits, cylinders.misses);
+  CHECK(cylinders.hits > 10);
 }
 
 TEST_CASE("Certified, the sphere's, the cylinder's and the cone's filters under translation: right for every origin within u·|õ_i|",
