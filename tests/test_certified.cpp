@@ -899,6 +899,103 @@ TEST_CASE("Certified, the cylinder's filter holds for every object ray within th
   CHECK(misses > 300);
 }
 
+TEST_CASE("Certified, the cylinder's and the cone's entry filters hold for every object ray within the radii",
+          "[certified][reference]") {
+  // The entry filter (static_filter.hpp) decides from the side's entry root and the one cap the
+  // line enters through: the cone's filter runs it first, the cylinder's second stage
+  // (cylinder_static_filter<true>) before its span filter. Lines aimed at the rims and the
+  // slab's planes from 2^0 to 2^20 away: at a rim point moved 2^-1 to 2^-50 in or out and up
+  // or down, at a side point 2^-1 to 2^-50 from a plane, or at an inner point; r_o and r_v
+  // 0 or 2^-12 to 2^-55 of ‖õ‖∞ and ‖ṽ‖∞; half the lines toward a point near a plane nearly
+  // parallel to it (v_z scaled by 2^-1 to 2^-40). Every exact ray within the radii (exact::answer at
+  // the 64 corners of the box and 8 points inside it) must get the decided answer: the same
+  // hit or miss, and the enclosure around its t. The cylinder's decisions its span filter
+  // alone leaves undecided are counted apart, to show the entry filter's own coverage.
+  std::mt19937_64 random(20261226);
+  std::uniform_real_distribution<double> unit(-1, 1), angle(-3.14159, 3.14159);
+  std::uniform_int_distribution<int> offset(1, 50), back(0, 20), relative(12, 55), kind(0, 3), flat(1, 40);
+  std::bernoulli_distribution coin(0.5), exact_origin(0.3), exact_direction(0.3);
+  HitCounts cylinders, cones;
+  long entry_only = 0;
+  const auto run = [&](const auto& shape, HitCounts& n) {
+    using Shape = std::decay_t<decltype(shape)>;
+    constexpr bool cone = std::is_same_v<Shape, Cone>;
+    for (int i = 0; i < 3000; ++i) {
+      const double theta = angle(random), sign = coin(random) ? 1 : -1;
+      const double near = sign * std::ldexp(1.0, -offset(random)), up = (coin(random) ? 1 : -1) * std::ldexp(1.0, -offset(random));
+      Eigen::Vector3d target;
+      switch (kind(random)) {
+        case 0: {  // a rim: the cylinder's at z = ±1, the cone's base rim
+          const double h = cone || coin(random) ? -1.0 : 1.0;
+          target = Eigen::Vector3d((1 + near) * std::cos(theta), (1 + near) * std::sin(theta), h + up);
+          break;
+        }
+        case 1: {  // the side just inside a plane
+          const double z = cone ? -1 + std::abs(up) : (coin(random) ? 1 : -1) * (1 - std::abs(up));
+          const double radius = cone ? (1 - z) / 2 : 1.0;
+          target = Eigen::Vector3d(radius * std::cos(theta), radius * std::sin(theta), z);
+          break;
+        }
+        case 2:
+          target = Eigen::Vector3d(0.9 * unit(random), 0.9 * unit(random), 0.9 * unit(random));
+          break;
+        default: {  // the side just inside a plane, reached nearly parallel to it (below)
+          const double z = cone ? -1 + std::abs(up) : (coin(random) ? 1 : -1) * (1 - std::abs(up));
+          const double radius = cone ? (1 - z) / 2 : 1.0;
+          target = Eigen::Vector3d(radius * std::cos(theta), radius * std::sin(theta), z);
+        }
+      }
+      Eigen::Vector3d d = Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized();
+      // Nearly parallel to the planes, so that the height's error is the origin's and the
+      // direction's radii rather than the root's bound times v_z.
+      if (std::abs(target.z()) > 0.95 && d.z() * d.z() < 0.5 && coin(random)) d.z() = std::ldexp(d.z(), -flat(random));
+      const Ray r{target - std::ldexp(1.0, back(random)) * d, d};
+      const double ro = exact_origin(random) ? 0.0 : std::ldexp(r.origin.cwiseAbs().maxCoeff(), -relative(random));
+      const double rv = exact_direction(random) ? 0.0 : std::ldexp(r.direction.cwiseAbs().maxCoeff(), -relative(random));
+      detail::StaticFilter f;
+      if constexpr (cone) {
+        f = detail::cone_static_filter(r, ro, rv);
+      } else {
+        f = detail::cylinder_static_filter<true>(r, ro, rv, ro, {}, ro);
+        const bool alone = detail::cylinder_static_filter(r, ro, rv, ro).outcome != detail::StaticFilter::Outcome::undecided;
+        if (!alone && f.outcome != detail::StaticFilter::Outcome::undecided) ++entry_only;
+      }
+      if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
+      const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
+      ++(hit ? n.hits : n.misses);
+      const detail::Enclosure enclosed = detail::filter_enclosure<Shape>(f);
+      CAPTURE(Shape::name, i, r.origin.transpose(), r.direction.transpose(), ro, rv, hit, f.t, f.error);
+      const auto check = [&](const exact::Rational (&eo)[3], const exact::Rational (&ev)[3]) {
+        exact::ExactRay exact_ray;
+        for (int k = 0; k < 3; ++k) {
+          exact_ray.o[k] = eo[k];
+          exact_ray.v[k] = ev[k];
+        }
+        const exact::ExactAnswer e = exact::answer(shape, exact_ray, r);
+        REQUIRE(e.hit == hit);
+        if (!hit) return;
+        REQUIRE(enclosed.lo <= e.t_lo);
+        REQUIRE(enclosed.hi >= e.t_hi);
+      };
+      for_exact_rays_within(r.origin, r.direction, ro, rv, random, check);
+    }
+  };
+  run(Cylinder{}, cylinders);
+  run(Cone{}, cones);
+  // Fails with E_z's e·(|ṽ_z| + r_v), r_oz or |t̃|·r_v dropped, with the cap's d_i without e_h
+  // or r_oxy or its margin without the d_i, and with either cap-side miss taken without the cap
+  // decided outside (checked); not with the cone's miss above the slab taken for ã < 0 too,
+  // which the exact line cannot reach (z ≤ 1 on the piece [t₂, ∞)).
+  // Coverage (with this seed: cylinder 1620 hits and 151 misses, 71 of them decided by the
+  // entry filter alone; cone 938 hits and 267 misses).
+  CAPTURE(cylinders.hits, cylinders.misses, entry_only, cones.hits, cones.misses);
+  CHECK(cylinders.hits > 1000);
+  CHECK(cylinders.misses > 100);
+  CHECK(entry_only > 20);
+  CHECK(cones.hits > 500);
+  CHECK(cones.misses > 200);
+}
+
 TEST_CASE("Certified, the disk's rim decision holds for every object ray within the radii", "[certified]") {
   // planar_crossing_filter<Disk> alone, on object rays through points within 2^-4 to 2^-50 of
   // the rim, with radii r_o, r_v from 0 to 2^-10 of the ray's size, over the whole line (t_min

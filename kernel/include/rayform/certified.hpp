@@ -375,6 +375,20 @@ RAYFORM_INLINE Enclosure filter_enclosure(const StaticFilter& f) {
   }
 }
 
+/// A decided cylinder filter hit as the certified answer: the kernel's hit, its bound as the
+/// enclosure radius, a cap's world normal the prepared one (negated for −e_z, the same bits), a
+/// side's through normal_to_world (intersect_certified's own, below).
+RAYFORM_INLINE CertifiedAnswer cylinder_filter_answer(const CertifiedInstance<Cylinder>& prepared, const Ray& ray,
+                                                      const StaticFilter& f) {
+  CertifiedAnswer answer;
+  answer.t_lo = f.t - f.error;
+  answer.t_hi = f.t + f.error;
+  const bool axial = f.normal.x() == 0 && f.normal.y() == 0 && std::abs(f.normal.z()) == 1;
+  answer.hit = Hit{f.t, at(ray, f.t), axial ? Eigen::Vector3d(f.normal.z() * prepared.face_normal)
+                                            : normal_to_world(prepared.instance.world_from_object, f.normal), f.point};
+  return answer;
+}
+
 /// certified_by_balls behind a call GCC is told is cold, for every shape but the cone. A cold
 /// callee makes GCC treat the static filter's undecided branch as unlikely in the inlined
 /// query, and lay out and allocate the query around that. Measured on 2026-12-20 in three
@@ -387,9 +401,24 @@ RAYFORM_INLINE Enclosure filter_enclosure(const StaticFilter& f) {
 /// (docs/performance.md).
 template <class Shape>
 inline constexpr bool k_cold_ball_fallback = !std::is_same_v<Shape, Cone>;
+/// For the cylinder, the entry filter first (cylinder_entry_filter: the rays its span filter
+/// leaves undecided, near a rim, from afar or grazing, many of which it decides), then the
+/// balls. Here, behind the cold call, the query's own code is what it was without it: called
+/// from the query on an undecided filter, the same code made the benign rows 0.04–0.06×
+/// slower in a scratch loop (GCC's allocation around a call site the benign rays never take).
 template <class Shape>
 [[gnu::noinline, gnu::cold]] CertifiedAnswer certified_by_balls_cold(const CertifiedInstance<Shape>& prepared,
                                                                      const Ray& ray) {
+  if constexpr (std::is_same_v<Shape, Cylinder>) {
+    const Transform& m = prepared.instance.world_from_object;
+    if (prepared.bound.valid) {
+      const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
+      const StaticFilter f =
+          cylinder_entry_filter(object_ray, m.kind() == TransformKind::translation, prepared.filter);
+      if (f.outcome == StaticFilter::Outcome::miss) return {};
+      if (f.outcome == StaticFilter::Outcome::hit) return cylinder_filter_answer(prepared, ray, f);
+    }
+  }
   return certified_by_balls(prepared, ray);
 }
 /// The axis path's hit into the answer, its fields written in place (optional::emplace, then

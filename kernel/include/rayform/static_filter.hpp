@@ -589,6 +589,137 @@ RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
   return span;
 }
 
+/// The cone's filter's first stage, and the cylinder's second (cylinder_entry_filter, where its
+/// span filter cannot decide), on a line with two distinct side roots (D̃ > E_D, |ã| ≥ 2E_a):
+/// the end where the exact line enters the primitive, from the one cap the line can enter
+/// through and the side's one root that can be the entry, rather than from both roots, both
+/// cap planes and span_filter's ordering of their four crossings (docs/accuracy.md, "the entry
+/// filter"; its cost, docs/performance.md).
+/// - The entry root. The kernel's roots are q̃/ã = (−b − σ√D)/a and c̃/q̃ = (−b + σ√D)/a (σ the
+///   sign of b̃, q̃ < 0 for σ = +1; the exact ones with the same σ, within their
+///   quotient_error_divided bounds when |q̃| ≥ 2E_q, as in bounded_roots). For a > 0 the smaller
+///   root, t₁, is (−b − √D)/a; for a < 0 the larger, t₂, is the same expression. So
+///   t_e = q̃ < 0 ? q̃/ã : c̃/q̃ is t₁ for a > 0, where the line enters the quadric's solid
+///   [t₁, t₂] (one nappe for the cone), and t₂ for the cone's a < 0, where it enters the piece
+///   [t₂, ∞) of the nappe w > 0 when v_z < 0 (cone_static_filter).
+/// - Its height: z̃ = fl(õ_z + t̃_e·ṽ_z) (`at`, the kernel's point) is within
+///   E_z = r_oz + |t̃|·r_v + e·(|ṽ_z| + r_v) + u·(1 + u)·(|z̃| + |t̃·ṽ_z|) of the exact line's
+///   height at the exact t_e (its origin's and direction's errors, t's bound e, and at most two
+///   roundings, fused or not).
+///   - Strictly inside the slab (1 − |z̃| > E_z): the entry is t_e itself, on the side (the line
+///     is outside the solid just before t_e, and inside the slab there; for the cone, w > 0
+///     there, its own nappe).
+///   - Above (z̃ − 1 > E_z) for the cone with a > 0: w(t₁) < 0, so [t₁, t₂] lies in the other
+///     nappe: a miss. For the cylinder: a miss when v_z ≥ 0 (z grows or stays along [t₁, t₂]),
+///     else the top cap decides (below).
+///   - Below (−1 − z̃ > E_z): a miss when v_z ≤ 0 (z falls or stays; for the cone's a < 0 the
+///     piece [t₂, ∞) falls from below the base, and its other piece is in the other nappe),
+///     else the bottom cap (the cone's base) decides.
+/// - The cone with a < 0 and v_z > 0 needs no root: its nappe's piece is (−∞, t₁], which rises
+///   from below the base, so the base decides.
+/// - A cap z = h the line crosses into the slab (v_z's sign decided, |ṽ_z| > 2r_v): t̃_h =
+///   plane_crossing, within slab_bound; its point (point_on_plane) has x̃, ỹ each within
+///   d_i = r_o + |t̃_h|·r_v + e_h·(|ṽ_i| + r_v) + u·(1 + u)·(|x̃_i| + |t̃_h·ṽ_i|) of the exact
+///   line's, so x² + y² − 1 is within Σ d_i·(2|x̃_i| + d_i) + 3u·s̃ of s̃ − 1 (s̃ = fl(x̃² + ỹ²),
+///   one rounding per square and one for the sum, all of non-negative terms). Strictly inside
+///   the disk, the line is inside the side's solid there (the cone's base is the solid's
+///   section w = 1), and outside the slab just before: the entry is t_h, on the cap. Strictly
+///   outside, t_h is not in [t₁, t₂] and lies beyond t₁ (the line reaches the cap after t₁
+///   from the side of the slab z(t₁) is on), so beyond t₂, or past the nappe's piece that
+///   rises through the base: the line misses.
+/// - The entry decided, it is the hit if it is placed inside (t_min, t_max) (`place`), and a
+///   miss if it is at t_max or beyond (every crossing is at or after it); before t_min (a ray
+///   from inside) is left to the full filter, as is anything undecided.
+/// All bounds carry the safety factor and the subnormal term. Returns whether it decided; then
+/// `out` is the answer (hit: the kernel's t̃ of that part with its bound as the enclosure
+/// radius, its point and object normal: `side_normal(p)`, or (0, 0, h)). `cone` selects the
+/// cone's cases (its top plane is the apex's, not a surface); r_oxy, r_oz are the origin's
+/// radii in x and y, and in z (a translation's u·|õ_i|), r_v the direction's.
+template <bool IsCone, class SideNormal>
+RAYFORM_INLINE StaticFilter entry_filter(const Ray& r, double a, double b, double c, double discriminant,
+                                         double e_a, double e_b, double e_c, double e_d, double r_oxy, double r_oz,
+                                         double rv, SideNormal side_normal) {
+  using Outcome = StaticFilter::Outcome;
+  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  StaticFilter out;
+  const Eigen::Vector3d& v = r.direction;
+  const double vz = v.z();
+  const bool rising = vz > 2 * rv, falling = vz < -2 * rv, level = vz == 0 && rv == 0;
+  // The entry placed: a hit inside (t_min, t_max), a miss at t_max or beyond.
+  const auto enter = [&](double t, double e, const Eigen::Vector3d& p, const Eigen::Vector3d& normal)
+                         RAYFORM_INLINE_LAMBDA {
+    const Placement placement = place(t, e, r);
+    if (placement == Placement::inside) {
+      out.outcome = Outcome::hit;
+      out.t = t;
+      out.error = e;
+      out.point = p;
+      out.normal = normal;
+    } else if (placement == Placement::outside && t - e >= r.t_max) {
+      out.outcome = Outcome::miss;
+    }
+    return out;
+  };
+  // The cap the line enters the slab through (the bottom rising, the top falling: a surface
+  // of the cylinder only), first: a point strictly inside its disk is the entry whatever the
+  // side's roots are.
+  const bool capped = rising || (!IsCone && falling);
+  bool cap_outside = false;
+  if (capped) {
+    const double height = rising ? -1.0 : 1.0;
+    const double t = plane_crossing(r, height);
+    const double e = slab_bound(vz, r_oz, rv)(t);
+    const Eigen::Vector3d p = point_on_plane(r, t, height);
+    const double magnitude = std::abs(t);
+    const auto d = [&](double x, double vi) RAYFORM_INLINE_LAMBDA {
+      return safety * (r_oxy + magnitude * rv + e * (std::abs(vi) + rv) +
+                       2 * u * (std::abs(x) + std::abs(magnitude * vi)) + tiny);
+    };
+    const double dx = d(p.x(), v.x()), dy = d(p.y(), v.y());
+    const double squares = p.x() * p.x() + p.y() * p.y();
+    const double margin =
+        safety * ((dx * (2 * std::abs(p.x()) + dx) + dy * (2 * std::abs(p.y()) + dy)) + 3 * u * squares + tiny);
+    const bool finite = e < k_infinity;  // not an overflowed crossing or bound
+    // The kernel's own disk test first, its margin's after (as for the side, below).
+    if (squares < 1) {
+      if (finite && 1 - squares > margin) return enter(t, e, p, Eigen::Vector3d(0, 0, height));
+    } else {
+      cap_outside = finite && squares - 1 > margin;
+    }
+  }
+  if (IsCone && a < 0 && rising) {  // (−∞, t₁] rises through the base: the base decides
+    if (cap_outside) out.outcome = Outcome::miss;
+    return out;
+  }
+  if (!(std::abs(a) < k_infinity)) return out;  // an overflowed ã (bounded_roots)
+  const double root = std::sqrt(discriminant);
+  const double q = -(b + std::copysign(root, b));  // quadratic_roots' q̃
+  const double e_q = safety * (e_b + e_d * (safety * (1 + u)) / root + 4 * u * std::abs(q) + 3 * tiny);
+  if (!(std::abs(q) >= 2 * e_q)) return out;
+  const bool first = q < 0;
+  const double t = first ? q / a : c / q;
+  const double e = first ? quotient_error_divided(t, e_q, a, e_a) : quotient_error_divided(t, e_c, q, e_q);
+  if (!(std::abs(t) < k_infinity && e < k_infinity)) return out;
+  const Eigen::Vector3d p = at(r, t);
+  const double magnitude = std::abs(t);
+  const double e_z = safety * (r_oz + magnitude * rv + e * (std::abs(vz) + rv) +
+                               2 * u * (std::abs(p.z()) + std::abs(magnitude * vz)) + tiny);
+  // The kernel's own height test first, its margin's after: benign hits enter through the side
+  // or a cap at random, so this branch mispredicts, and it then waits for t̃ and its point
+  // only, not for their bounds (span_filter's reason).
+  if (std::abs(p.z()) < 1) return 1 - std::abs(p.z()) > e_z ? enter(t, e, p, side_normal(p)) : out;
+  // Entered above the slab: the cone's other nappe (a > 0), or the cylinder rising or level, or
+  // falling past its top cap; below: falling or level, or rising past the bottom cap.
+  bool miss = false;
+  if (p.z() - 1 > e_z) {
+    miss = IsCone ? a > 0 : rising || level || (falling && cap_outside);
+  } else if (-1 - p.z() > e_z) {
+    miss = falling || level || (rising && cap_outside);
+  }
+  if (miss) out.outcome = Outcome::miss;
+  return out;
+}
+
 /// The answer for a convex primitive that is a quadric's solid cut by the slab −1 ≤ z ≤ 1,
 /// from the exact line's interval in the quadric's solid, [side_in, side_out], and in the slab
 /// (`slab`). The line meets the primitive on their intersection, whose ends are its only
@@ -759,8 +890,11 @@ inline RelativeRadii relative_radius_constants(double rho_o, double sigma_o, dou
 ///   roots (bounded_roots). An exactly zero v_xy (ã = 0, r_v = 0) gives all of t or nothing,
 ///   by the sign of c̃ against E_c. Anything else is undecided.
 /// - The caps are the slab's planes (slab_span), both surfaces.
+/// `Entry`: the entry filter first (cylinder_entry_filter), with `xy_ro` the origin's radius in
+/// x and y where the radii are not the relative ones (a translation's u·max(|õ_x|, |õ_y|)).
+template <bool Entry = false>
 RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, double rv, double slab_ro,
-                                                  const RelativeRadii& k = {}) {
+                                                  const RelativeRadii& k = {}, double xy_ro = 0) {
   using Outcome = StaticFilter::Outcome;
   constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   StaticFilter out;
@@ -813,6 +947,14 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
     if (!(discriminant > e_d) || !(a >= 2 * e_a)) return out;  // tangency, or a* near 0
     const double b = o.x() * v.x() + o.y() * v.y();
     const double e_b = safety * (input_b + 4 * u * n_ov + tiny);
+    if constexpr (Entry) {
+      const auto normal = [&r](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA {
+        return nonzero_normal(Eigen::Vector3d(p.x(), p.y(), 0), r.direction);  // as Cylinder::intersect
+      };
+      const StaticFilter entry = entry_filter<false>(r, a, b, c, discriminant, e_a, e_b, e_c, e_d,
+                                                     k.linear ? ro : xy_ro, slab_ro, rv, normal);
+      if (entry.outcome != Outcome::undecided) return entry;
+    }
     if (!bounded_roots(a, b, c, discriminant, e_a, e_b, e_c, e_d, side_in, side_out)) return out;
   }
   const SlabSpan slab = slab_span(r, slab_ro, rv);
@@ -824,6 +966,20 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
     return nonzero_normal(Eigen::Vector3d(p.x(), p.y(), 0), r.direction);  // as Cylinder::intersect
   };
   return span_filter(r, side_in, side_out, slab, true, side_normal);
+}
+
+/// The cylinder's filter with the entry filter before its span filter, for the rays its span
+/// filter alone leaves undecided (the certified query's cold ball fallback calls it first), out
+/// of line and cold, with the radii of the first call: a translation's u·|õ_i| (`translated`),
+/// else the relative radii under linear transforms, or none. As the filter's first stage the
+/// entry filter made every cylinder row of `rayform bench` slower (docs/performance.md).
+[[gnu::noinline, gnu::cold]] inline StaticFilter cylinder_entry_filter(const Ray& r, bool translated,
+                                                                      const RelativeRadii& k) {
+  constexpr double u = k_filter_u;
+  const Eigen::Vector3d& o = r.origin;
+  const double slab_ro = translated ? u * std::abs(o.z()) : 0.0;
+  const double xy_ro = translated ? u * std::max(std::abs(o.x()), std::abs(o.y())) : 0.0;
+  return cylinder_static_filter<true>(r, 0, 0, slab_ro, k, xy_ro);
 }
 
 /// A radius r_o for a translation's object origin: õ = fl(o + x) with x = −c exactly
@@ -921,6 +1077,15 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
   const double b = o.x() * v.x() + o.y() * v.y() - ow * vw;
   const double c = o.x() * o.x() + o.y() * o.y() - ow * ow;
   if (!(std::abs(a) >= 2 * e_a)) return out;  // a line nearly parallel to the side
+  const auto side_normal = [](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA { return Cone::side_normal(p); };
+  {
+    // The entry filter's radii: a translation's u·|õ_i| (with r_o = r_v = 0 here), else r_o.
+    const bool folded = translated && ro == 0;
+    const double xy_ro = folded ? u * std::max(std::abs(o.x()), std::abs(o.y())) : ro;
+    const double z_ro = folded ? u * std::abs(o.z()) : ro;
+    const StaticFilter entry = entry_filter<true>(r, a, b, c, discriminant, e_a, e_b, e_c, e_d, xy_ro, z_ro, rv, side_normal);
+    if (entry.outcome != Outcome::undecided) return entry;
+  }
   BoundedCrossing near, far;
   if (!bounded_roots(a, b, c, discriminant, e_a, e_b, e_c, e_d, near, far)) return out;
   // A translation's slab takes u·|õ_z| for r_o, as the cylinder's.
@@ -941,7 +1106,6 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
       side_out = near;
     }
   }
-  const auto side_normal = [](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA { return Cone::side_normal(p); };
   return span_filter(r, side_in, side_out, slab, false, side_normal);
 }
 
