@@ -605,7 +605,7 @@ RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
 /// - Its height: z̃ = fl(õ_z + t̃_e·ṽ_z) (`at`, the kernel's point) is within
 ///   E_z = r_oz + |t̃|·r_v + e·(|ṽ_z| + r_v) + u·(1 + u)·(|z̃| + |t̃·ṽ_z|) of the exact line's
 ///   height at the exact t_e (its origin's and direction's errors, t's bound e, and at most two
-///   roundings, fused or not).
+///   roundings, fused or not; the code takes 2u for u·(1 + u), here and in d_i).
 ///   - Strictly inside the slab (1 − |z̃| > E_z): the entry is t_e itself, on the side (the line
 ///     is outside the solid just before t_e, and inside the slab there; for the cone, w > 0
 ///     there, its own nappe).
@@ -619,7 +619,7 @@ RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
 ///   from below the base, so the base decides.
 /// - A cap z = h the line crosses into the slab (v_z's sign decided, |ṽ_z| > 2r_v): t̃_h =
 ///   plane_crossing, within slab_bound; its point (point_on_plane) has x̃, ỹ each within
-///   d_i = r_o + |t̃_h|·r_v + e_h·(|ṽ_i| + r_v) + u·(1 + u)·(|x̃_i| + |t̃_h·ṽ_i|) of the exact
+///   d_i = r_oxy + |t̃_h|·r_v + e_h·(|ṽ_i| + r_v) + u·(1 + u)·(|x̃_i| + |t̃_h·ṽ_i|) of the exact
 ///   line's, so x² + y² − 1 is within Σ d_i·(2|x̃_i| + d_i) + 3u·s̃ of s̃ − 1 (s̃ = fl(x̃² + ỹ²),
 ///   one rounding per square and one for the sum, all of non-negative terms). Strictly inside
 ///   the disk, the line is inside the side's solid there (the cone's base is the solid's
@@ -630,11 +630,11 @@ RAYFORM_INLINE SlabSpan slab_span(const Ray& r, double ro, double rv) {
 /// - The entry decided, it is the hit if it is placed inside (t_min, t_max) (`place`), and a
 ///   miss if it is at t_max or beyond (every crossing is at or after it); before t_min (a ray
 ///   from inside) is left to the full filter, as is anything undecided.
-/// All bounds carry the safety factor and the subnormal term. Returns whether it decided; then
-/// `out` is the answer (hit: the kernel's t̃ of that part with its bound as the enclosure
-/// radius, its point and object normal: `side_normal(p)`, or (0, 0, h)). `cone` selects the
-/// cone's cases (its top plane is the apex's, not a surface); r_oxy, r_oz are the origin's
-/// radii in x and y, and in z (a translation's u·|õ_i|), r_v the direction's.
+/// All bounds carry the safety factor and the subnormal term. Returns the answer (a hit: the
+/// kernel's t̃ of that part with its bound as the enclosure radius, its point and object
+/// normal, `side_normal(p)` or (0, 0, h)), or undecided, and then the caller goes on.
+/// `IsCone` selects the cone's cases (its top plane is the apex's, not a surface); r_oxy, r_oz
+/// are the origin's radii in x and y, and in z (a translation's u·|õ_i|), r_v the direction's.
 template <bool IsCone, class SideNormal>
 RAYFORM_INLINE StaticFilter entry_filter(const Ray& r, double a, double b, double c, double discriminant,
                                          double e_a, double e_b, double e_c, double e_d, double r_oxy, double r_oz,
