@@ -810,11 +810,12 @@ TEST_CASE("Certified, the cylinder's discriminant bound on exact rays grazing th
   // Fails with E_D's 8u·|w̃|·n_o·n_v dropped (checked), which the families' rays do not catch;
   // cut to 2u it passes (random rays do not reach the roundings' worst case), as it does with
   // 3u·|w̃|², 16u²·(n_o·n_v)² or 3u of 4u·n_v² dropped.
+  // The rays it leaves undecided check the certified query's second stage (below).
   std::mt19937_64 random(20261225);
   std::uniform_real_distribution<double> unit(-1, 1), height(-0.9, 0.9);
   std::uniform_int_distribution<int> graze_exponent(1, 52), back(0, 40), scale(-20, 20);
   std::bernoulli_distribution above(0.5);
-  long hits = 0, misses = 0;
+  long hits = 0, misses = 0, second_stage = 0;
   for (int i = 0; i < 20000; ++i) {
     const double dx = unit(random), dy = unit(random), dz = unit(random);
     const Eigen::Vector3d d = Eigen::Vector3d(dx, dy, dz).normalized();
@@ -825,7 +826,20 @@ TEST_CASE("Certified, the cylinder's discriminant bound on exact rays grazing th
     const Eigen::Vector3d closest(-h * d.y() / across, h * d.x() / across, z);
     const Ray r{closest - std::ldexp(1.0, back(random)) * d, std::ldexp(1.0, scale(random)) * d};
     const detail::StaticFilter f = detail::cylinder_static_filter(r, 0, 0, 0);
-    if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
+    if (f.outcome == detail::StaticFilter::Outcome::undecided) {
+      // Undecided here, the certified query (the identity: the same filter first) goes to its
+      // cold fallback, whose entry filter must answer where it decides: its decision and
+      // enclosure, not the balls' or the rationals'.
+      const detail::StaticFilter entry = detail::cylinder_static_filter<true>(r, 0, 0, 0);
+      if (entry.outcome == detail::StaticFilter::Outcome::undecided) continue;
+      const CertifiedAnswer answer = intersect_certified(certify(Instance<Cylinder>{Cylinder{}, Transform()}), r);
+      CAPTURE(i, r.origin.transpose(), r.direction.transpose());
+      REQUIRE_FALSE(answer.exact_fallback);
+      REQUIRE(answer.hit.has_value() == (entry.outcome == detail::StaticFilter::Outcome::hit));
+      if (answer.hit) REQUIRE((answer.t_lo == entry.t - entry.error && answer.t_hi == entry.t + entry.error));
+      ++second_stage;
+      continue;
+    }
     const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
     ++(hit ? hits : misses);
     exact::ExactRay exact_ray;
@@ -842,7 +856,10 @@ TEST_CASE("Certified, the cylinder's discriminant bound on exact rays grazing th
     REQUIRE(enclosed.hi >= e.t_hi);
   }
   // Coverage: 5666 hits and 5749 misses decided with this seed.
-  CAPTURE(hits, misses);
+  // The fallback's entry filter decided 239 of the undecided rays; without that stage in
+  // certified_by_balls_cold the checks on them fail (checked).
+  CAPTURE(hits, misses, second_stage);
+  CHECK(second_stage > 100);
   CHECK(hits > 1000);
   CHECK(misses > 1000);
 }
@@ -902,15 +919,15 @@ TEST_CASE("Certified, the cylinder's filter holds for every object ray within th
 TEST_CASE("Certified, the cylinder's and the cone's entry filters hold for every object ray within the radii",
           "[certified][reference]") {
   // The entry filter (static_filter.hpp) decides from the side's entry root and the one cap the
-  // line enters through: the cone's filter runs it first, the cylinder's second stage
-  // (cylinder_static_filter<true>) before its span filter. Lines aimed at the rims and the
+  // line enters through: the cone's filter runs it first, the cylinder's certified query where
+  // its span filter cannot decide (cylinder_static_filter<true>, tested alone here). Lines aimed at the rims and the
   // slab's planes from 2^0 to 2^20 away: at a rim point moved 2^-1 to 2^-50 in or out and up
   // or down, at a side point 2^-1 to 2^-50 from a plane, or at an inner point; r_o and r_v
   // 0 or 2^-12 to 2^-55 of ‖õ‖∞ and ‖ṽ‖∞; half the lines toward a point near a plane nearly
   // parallel to it (v_z scaled by 2^-1 to 2^-40). Every exact ray within the radii (exact::answer at
   // the 64 corners of the box and 8 points inside it) must get the decided answer: the same
   // hit or miss, and the enclosure around its t. The cylinder's decisions its span filter
-  // alone leaves undecided are counted apart, to show the entry filter's own coverage.
+  // leaves undecided are counted apart, to show the entry filter's own coverage.
   std::mt19937_64 random(20261226);
   std::uniform_real_distribution<double> unit(-1, 1), angle(-3.14159, 3.14159);
   std::uniform_int_distribution<int> offset(1, 50), back(0, 20), relative(12, 55), kind(0, 3), flat(1, 40);
@@ -930,16 +947,10 @@ TEST_CASE("Certified, the cylinder's and the cone's entry filters hold for every
           target = Eigen::Vector3d((1 + near) * std::cos(theta), (1 + near) * std::sin(theta), h + up);
           break;
         }
-        case 1: {  // the side just inside a plane
-          const double z = cone ? -1 + std::abs(up) : (coin(random) ? 1 : -1) * (1 - std::abs(up));
-          const double radius = cone ? (1 - z) / 2 : 1.0;
-          target = Eigen::Vector3d(radius * std::cos(theta), radius * std::sin(theta), z);
-          break;
-        }
         case 2:
           target = Eigen::Vector3d(0.9 * unit(random), 0.9 * unit(random), 0.9 * unit(random));
           break;
-        default: {  // the side just inside a plane, reached nearly parallel to it (below)
+        default: {  // (1 and 3) the side just inside a plane
           const double z = cone ? -1 + std::abs(up) : (coin(random) ? 1 : -1) * (1 - std::abs(up));
           const double radius = cone ? (1 - z) / 2 : 1.0;
           target = Eigen::Vector3d(radius * std::cos(theta), radius * std::sin(theta), z);
@@ -957,8 +968,8 @@ TEST_CASE("Certified, the cylinder's and the cone's entry filters hold for every
         f = detail::cone_static_filter(r, ro, rv);
       } else {
         f = detail::cylinder_static_filter<true>(r, ro, rv, ro, {}, ro);
-        const bool alone = detail::cylinder_static_filter(r, ro, rv, ro).outcome != detail::StaticFilter::Outcome::undecided;
-        if (!alone && f.outcome != detail::StaticFilter::Outcome::undecided) ++entry_only;
+        const bool spanned = detail::cylinder_static_filter(r, ro, rv, ro).outcome != detail::StaticFilter::Outcome::undecided;
+        if (!spanned && f.outcome != detail::StaticFilter::Outcome::undecided) ++entry_only;
       }
       if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
       const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
@@ -986,8 +997,8 @@ TEST_CASE("Certified, the cylinder's and the cone's entry filters hold for every
   // or r_oxy or its margin without the d_i, and with either cap-side miss taken without the cap
   // decided outside (checked); not with the cone's miss above the slab taken for ã < 0 too,
   // which the exact line cannot reach (z ≤ 1 on the piece [t₂, ∞)).
-  // Coverage (with this seed: cylinder 1620 hits and 151 misses, 71 of them decided by the
-  // entry filter alone; cone 938 hits and 267 misses).
+  // Coverage (with this seed: cylinder 1614 hits and 146 misses, 75 of them ones its span
+  // filter leaves undecided; cone 941 hits and 266 misses).
   CAPTURE(cylinders.hits, cylinders.misses, entry_only, cones.hits, cones.misses);
   CHECK(cylinders.hits > 1000);
   CHECK(cylinders.misses > 100);

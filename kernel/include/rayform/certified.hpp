@@ -377,7 +377,7 @@ RAYFORM_INLINE Enclosure filter_enclosure(const StaticFilter& f) {
 
 /// A decided cylinder filter hit as the certified answer: the kernel's hit, its bound as the
 /// enclosure radius, a cap's world normal the prepared one (negated for −e_z, the same bits), a
-/// side's through normal_to_world (intersect_certified's own, below).
+/// side's through normal_to_world: the answer of intersect_certified and of its cold fallback.
 RAYFORM_INLINE CertifiedAnswer cylinder_filter_answer(const CertifiedInstance<Cylinder>& prepared, const Ray& ray,
                                                       const StaticFilter& f) {
   CertifiedAnswer answer;
@@ -713,9 +713,7 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
         // cylinder row 0.5–0.9 ns faster in rayform bench (three rounds interleaved with the
         // build before); the cone's, for its base and apex, was 0.5–1.5 ns slower (GCC's
         // layout of its larger query, not traced further), so it keeps normal_to_world.
-        const bool axial = f.normal.x() == 0 && f.normal.y() == 0 && std::abs(f.normal.z()) == 1;
-        answer.hit = Hit{f.t, at(ray, f.t), axial ? Eigen::Vector3d(f.normal.z() * prepared.face_normal)
-                                                  : normal_to_world(m, f.normal), f.point};
+        answer = detail::cylinder_filter_answer(prepared, ray, f);
       } else {
         answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, f.normal), f.point};
       }

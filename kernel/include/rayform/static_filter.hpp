@@ -890,8 +890,9 @@ inline RelativeRadii relative_radius_constants(double rho_o, double sigma_o, dou
 ///   roots (bounded_roots). An exactly zero v_xy (ã = 0, r_v = 0) gives all of t or nothing,
 ///   by the sign of c̃ against E_c. Anything else is undecided.
 /// - The caps are the slab's planes (slab_span), both surfaces.
-/// `Entry`: the entry filter first (cylinder_entry_filter), with `xy_ro` the origin's radius in
-/// x and y where the radii are not the relative ones (a translation's u·max(|õ_x|, |õ_y|)).
+/// `Entry`: the entry filter in place of the span filter (cylinder_entry_filter, for a ray the
+/// span filter left undecided), with `xy_ro` the origin's radius in x and y where the radii are
+/// not the relative ones (a translation's u·max(|õ_x|, |õ_y|)).
 template <bool Entry = false>
 RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, double rv, double slab_ro,
                                                   const RelativeRadii& k = {}, double xy_ro = 0) {
@@ -953,7 +954,7 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
       };
       const StaticFilter entry = entry_filter<false>(r, a, b, c, discriminant, e_a, e_b, e_c, e_d,
                                                      k.linear ? ro : xy_ro, slab_ro, rv, normal);
-      if (entry.outcome != Outcome::undecided) return entry;
+      return entry;  // the span filter below left this ray undecided already (the first call)
     }
     if (!bounded_roots(a, b, c, discriminant, e_a, e_b, e_c, e_d, side_in, side_out)) return out;
   }
@@ -968,8 +969,8 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   return span_filter(r, side_in, side_out, slab, true, side_normal);
 }
 
-/// The cylinder's filter with the entry filter before its span filter, for the rays its span
-/// filter alone leaves undecided (the certified query's cold ball fallback calls it first), out
+/// The cylinder's filter with the entry filter in place of its span filter, for the rays the
+/// span filter leaves undecided (the certified query's cold ball fallback calls it first), out
 /// of line and cold, with the radii of the first call: a translation's u·|õ_i| (`translated`),
 /// else the relative radii under linear transforms, or none. As the filter's first stage the
 /// entry filter made every cylinder row of `rayform bench` slower (docs/performance.md).
