@@ -920,14 +920,15 @@ TEST_CASE("Certified, the cylinder's and the cone's entry filters hold for every
           "[certified][reference]") {
   // The entry filter (static_filter.hpp) decides from the side's entry root and the one cap the
   // line enters through: the cone's filter runs it first, the cylinder's certified query where
-  // its span filter cannot decide (cylinder_static_filter<true>, tested alone here). Lines aimed at the rims and the
-  // slab's planes from 2^0 to 2^20 away: at a rim point moved 2^-1 to 2^-50 in or out and up
-  // or down, at a side point 2^-1 to 2^-50 from a plane, or at an inner point; r_o and r_v
-  // 0 or 2^-12 to 2^-55 of ‖õ‖∞ and ‖ṽ‖∞; half the lines toward a point near a plane nearly
-  // parallel to it (v_z scaled by 2^-1 to 2^-40). Every exact ray within the radii (exact::answer at
-  // the 64 corners of the box and 8 points inside it) must get the decided answer: the same
-  // hit or miss, and the enclosure around its t. The cylinder's decisions its span filter
-  // leaves undecided are counted apart, to show the entry filter's own coverage.
+  // its span filter cannot decide (cylinder_static_filter<true>, tested alone here). Lines
+  // aimed at the rims and the slab's planes from 2^0 to 2^20 away: at a rim point moved 2^-1
+  // to 2^-50 in or out and up or down, at a side point 2^-1 to 2^-50 from a plane, or at an
+  // inner point; r_o and r_v 0 or 2^-12 to 2^-55 of ‖õ‖∞ and ‖ṽ‖∞; half the lines toward a
+  // point near a plane nearly parallel to it (v_z scaled by 2^-1 to 2^-40). Every exact ray
+  // within the radii (exact::answer at the 64 corners of the box and 8 points inside it) must
+  // get the decided answer: the same hit or miss, and the enclosure around its t. The
+  // cylinder's decisions its span filter leaves undecided are counted apart, to show the entry
+  // filter's own coverage.
   std::mt19937_64 random(20261226);
   std::uniform_real_distribution<double> unit(-1, 1), angle(-3.14159, 3.14159);
   std::uniform_int_distribution<int> offset(1, 50), back(0, 20), relative(12, 55), kind(0, 3), flat(1, 40);
@@ -939,7 +940,8 @@ TEST_CASE("Certified, the cylinder's and the cone's entry filters hold for every
     constexpr bool cone = std::is_same_v<Shape, Cone>;
     for (int i = 0; i < 3000; ++i) {
       const double theta = angle(random), sign = coin(random) ? 1 : -1;
-      const double near = sign * std::ldexp(1.0, -offset(random)), up = (coin(random) ? 1 : -1) * std::ldexp(1.0, -offset(random));
+      const double near = sign * std::ldexp(1.0, -offset(random));
+      const double up = (coin(random) ? 1 : -1) * std::ldexp(1.0, -offset(random));
       Eigen::Vector3d target;
       switch (kind(random)) {
         case 0: {  // a rim: the cylinder's at z = ±1, the cone's base rim
@@ -962,13 +964,15 @@ TEST_CASE("Certified, the cylinder's and the cone's entry filters hold for every
       if (std::abs(target.z()) > 0.95 && d.z() * d.z() < 0.5 && coin(random)) d.z() = std::ldexp(d.z(), -flat(random));
       const Ray r{target - std::ldexp(1.0, back(random)) * d, d};
       const double ro = exact_origin(random) ? 0.0 : std::ldexp(r.origin.cwiseAbs().maxCoeff(), -relative(random));
-      const double rv = exact_direction(random) ? 0.0 : std::ldexp(r.direction.cwiseAbs().maxCoeff(), -relative(random));
+      const double rv =
+          exact_direction(random) ? 0.0 : std::ldexp(r.direction.cwiseAbs().maxCoeff(), -relative(random));
       detail::StaticFilter f;
       if constexpr (cone) {
         f = detail::cone_static_filter(r, ro, rv);
       } else {
         f = detail::cylinder_static_filter<true>(r, ro, rv, ro, {}, ro);
-        const bool spanned = detail::cylinder_static_filter(r, ro, rv, ro).outcome != detail::StaticFilter::Outcome::undecided;
+        const bool spanned =
+            detail::cylinder_static_filter(r, ro, rv, ro).outcome != detail::StaticFilter::Outcome::undecided;
         if (!spanned && f.outcome != detail::StaticFilter::Outcome::undecided) ++entry_only;
       }
       if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;

@@ -88,6 +88,16 @@ RAYFORM_INLINE double quotient_error_divided(double t, double e_x, double y, dou
   return k_filter_safety * ((e_x + magnitude * e_y) * (2 / std::abs(y)) + 3 * k_filter_u * magnitude + k_filter_tiny);
 }
 
+/// The bound E_q on q̃ = fl(−(b̃ + σ·√D̃)) (the sphere's b̃ + σ√D̃, the same magnitudes) from b̃'s
+/// bound e_b and D̃'s e_d, with s̃ = fl(√D̃) > 0: E_b + E_s + 2u·|q̃| with E_s = E_D·(1 + u)/s̃ +
+/// 2u·s̃ and s̃ ≤ |q̃| (derived with the sphere's filter), the safety factor on E_D's division
+/// and on the whole, and 3·2^-1040 for E_s's division and q̃'s subnormal roundings. The sphere's
+/// filter, bounded_roots and entry_filter take it.
+RAYFORM_INLINE double q_bound(double e_b, double e_d, double s, double q) {
+  constexpr double u = k_filter_u;
+  return k_filter_safety * (e_b + e_d * (k_filter_safety * (1 + u)) / s + 4 * u * std::abs(q) + 3 * k_filter_tiny);
+}
+
 /// Whether the exact b* exceeds the exact a*, for a* within e_a of ã and b* within e_b of b̃:
 /// b̃ − ã > e_a + e_b, decided exactly from fl(b̃ − ã) > fl(e_a + e_b), as rounding is monotone
 /// (overflow and the subnormal range included): b̃ − ã ≤ e_a + e_b would give fl(b̃ − ã) ≤
@@ -235,7 +245,7 @@ inline SphereFilterConstants sphere_translation_constants() {
 /// [fl(t̃ − R), fl(t̃ + R)] (certified.hpp).
 RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, const SphereFilterConstants& k) {
   using Outcome = StaticFilter::Outcome;
-  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  constexpr double tiny = k_filter_tiny, safety = k_filter_safety;
   const Eigen::Vector3d& o = r.origin;
   const Eigen::Vector3d& v = r.direction;
   StaticFilter out;
@@ -264,7 +274,7 @@ RAYFORM_INLINE StaticFilter sphere_static_filter(const Ray& r, const SphereFilte
   const double e_a = base + k.a * a;
   const double e_b = k.b_dot * std::abs(b) + k.b_direction * n_v;
   const double e_c = (k.c_one + k.c_linear * n_o) + k.c_square * oo;
-  const double e_q = safety * (e_b + e_d * (safety * (1 + u)) / s + 4 * u * std::abs(q) + 3 * tiny);
+  const double e_q = q_bound(e_b, e_d, s, q);
   if (!(std::abs(q) >= 2 * e_q)) return out;
   // q > 0: near = c/q, far = q/a; q < 0: near = q/a, far = c/q (the exact roots keep this
   // order: the sign chosen for q, not b's, says which formula is the smaller root). The far
@@ -528,12 +538,11 @@ struct BoundedCrossing {
 /// filter decided the base at t = 7.5e-155 where the exact hit is the side at 1.3e-231.
 RAYFORM_INLINE bool bounded_roots(double a, double b, double c, double discriminant, double e_a, double e_b,
                                   double e_c, double e_d, BoundedCrossing& near, BoundedCrossing& far) {
-  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
   const double root = std::sqrt(discriminant);
   const double q = -(b + std::copysign(root, b));
   // Divisions, not reciprocal_bound (as the sphere's; E_a has a term of u·|ã| or more, E_q
-  // 4u·|q̃|, and √D̃ = ∞ makes it ∞). 3·2^-1040 for E_s's division and q̃'s subnormal roundings.
-  const double e_q = safety * (e_b + e_d * (safety * (1 + u)) / root + 4 * u * std::abs(q) + 3 * tiny);
+  // 4u·|q̃|, and √D̃ = ∞ makes it ∞).
+  const double e_q = q_bound(e_b, e_d, root, q);
   if (!(std::abs(q) >= 2 * e_q)) return false;
   const QuadraticRoots<double> roots = quadratic_roots(a, b, c, discriminant);
   const double r0 = q / a, r1 = c / q;
@@ -694,7 +703,7 @@ RAYFORM_INLINE StaticFilter entry_filter(const Ray& r, double a, double b, doubl
   if (!(std::abs(a) < k_infinity)) return out;  // an overflowed ã (bounded_roots)
   const double root = std::sqrt(discriminant);
   const double q = -(b + std::copysign(root, b));  // quadratic_roots' q̃
-  const double e_q = safety * (e_b + e_d * (safety * (1 + u)) / root + 4 * u * std::abs(q) + 3 * tiny);
+  const double e_q = q_bound(e_b, e_d, root, q);
   if (!(std::abs(q) >= 2 * e_q)) return out;
   const bool first = q < 0;
   const double t = first ? q / a : c / q;
@@ -902,6 +911,9 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   const Eigen::Vector3d& o = r.origin;
   const Eigen::Vector3d& v = r.direction;
   BoundedCrossing side_in{-k_infinity, 0}, side_out{k_infinity, 0};
+  const auto side_normal = [&r](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA {
+    return nonzero_normal(Eigen::Vector3d(p.x(), p.y(), 0), r.direction);  // as Cylinder::intersect
+  };
   const double a = v.x() * v.x() + v.y() * v.y();
   const double cross = o.x() * v.y() - o.y() * v.x();
   const double discriminant = a - cross * cross;
@@ -949,12 +961,9 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
     const double b = o.x() * v.x() + o.y() * v.y();
     const double e_b = safety * (input_b + 4 * u * n_ov + tiny);
     if constexpr (Entry) {
-      const auto normal = [&r](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA {
-        return nonzero_normal(Eigen::Vector3d(p.x(), p.y(), 0), r.direction);  // as Cylinder::intersect
-      };
-      const StaticFilter entry = entry_filter<false>(r, a, b, c, discriminant, e_a, e_b, e_c, e_d,
-                                                     k.linear ? ro : xy_ro, slab_ro, rv, normal);
-      return entry;  // the span filter below left this ray undecided already (the first call)
+      // The span filter below left this ray undecided already (the first call).
+      return entry_filter<false>(r, a, b, c, discriminant, e_a, e_b, e_c, e_d, k.linear ? ro : xy_ro, slab_ro,
+                                 rv, side_normal);
     }
     if (!bounded_roots(a, b, c, discriminant, e_a, e_b, e_c, e_d, side_in, side_out)) return out;
   }
@@ -963,9 +972,6 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
     if (slab.outcome == SpanOutcome::empty) out.outcome = Outcome::miss;
     return out;
   }
-  const auto side_normal = [&r](const Eigen::Vector3d& p) RAYFORM_INLINE_LAMBDA {
-    return nonzero_normal(Eigen::Vector3d(p.x(), p.y(), 0), r.direction);  // as Cylinder::intersect
-  };
   return span_filter(r, side_in, side_out, slab, true, side_normal);
 }
 
@@ -1084,7 +1090,8 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
     const bool folded = translated && ro == 0;
     const double xy_ro = folded ? u * std::max(std::abs(o.x()), std::abs(o.y())) : ro;
     const double z_ro = folded ? u * std::abs(o.z()) : ro;
-    const StaticFilter entry = entry_filter<true>(r, a, b, c, discriminant, e_a, e_b, e_c, e_d, xy_ro, z_ro, rv, side_normal);
+    const StaticFilter entry =
+        entry_filter<true>(r, a, b, c, discriminant, e_a, e_b, e_c, e_d, xy_ro, z_ro, rv, side_normal);
     if (entry.outcome != Outcome::undecided) return entry;
   }
   BoundedCrossing near, far;
