@@ -827,12 +827,13 @@ TEST_CASE("Certified, the cylinder's discriminant bound on exact rays grazing th
     const Ray r{closest - std::ldexp(1.0, back(random)) * d, std::ldexp(1.0, scale(random)) * d};
     const detail::StaticFilter f = detail::cylinder_static_filter(r, 0, 0, 0);
     if (f.outcome == detail::StaticFilter::Outcome::undecided) {
-      // Undecided here, the certified query (the identity: the same filter first) goes to its
-      // cold fallback, whose entry filter must answer where it decides: its decision and
-      // enclosure, not the balls' or the rationals'.
+      // Undecided here, the certified query goes to its cold fallback (after the brackets,
+      // cylinder_unmoved_filter, for the identity), whose entry filter must answer where it
+      // decides: its decision and enclosure, not the balls' or the rationals'.
       const detail::StaticFilter entry = detail::cylinder_static_filter<true>(r, 0, 0, 0);
       if (entry.outcome == detail::StaticFilter::Outcome::undecided) continue;
-      const CertifiedAnswer answer = intersect_certified(certify(Instance<Cylinder>{Cylinder{}, Transform()}), r);
+      const CertifiedAnswer answer =
+          detail::certified_by_balls_cold(certify(Instance<Cylinder>{Cylinder{}, Transform()}), r);
       CAPTURE(i, r.origin.transpose(), r.direction.transpose());
       REQUIRE_FALSE(answer.exact_fallback);
       REQUIRE(answer.hit.has_value() == (entry.outcome == detail::StaticFilter::Outcome::hit));
@@ -1009,6 +1010,245 @@ TEST_CASE("Certified, the cylinder's and the cone's entry filters hold for every
   CHECK(entry_only > 20);
   CHECK(cones.hits > 500);
   CHECK(cones.misses > 200);
+}
+
+TEST_CASE("Certified, the cylinder's brackets hold for the exact ray, for every origin within u·|õ_i| and for every ray within the radii",
+          "[certified][reference]") {
+  // cylinder_bracket_filter alone (`Alone`: undecided where the certified query would go on to
+  // cylinder_static_filter), for each of its three paths: the identity on the ray itself, a
+  // translation on every origin within u·|õ_i| of õ in each component (the direction exact),
+  // and a linear transform on every ray within relative radii 0 or 2^-24 to 2^-55 of ‖õ‖∞
+  // and ‖ṽ‖∞ (for_exact_rays_within). Lines grazing the side (1 ± 2^-1 to 1 ± 2^-56 from the
+  // axis), aimed at a rim moved 2^-1 to 2^-56 in or out and up or down, at the side just
+  // inside or outside a cap's plane, at a cap point near its edge, or through the solid;
+  // lines grazing so that g at the bracket's ends is a few u, and rims within a few bracket
+  // widths (where its thresholds' margins and the order of its tests decide); lines parallel
+  // to the caps just above or below one, by less than the direction's radius moves them.
+  // Origins 2^0 to 2^40 back, directions scaled by 2^-20 to 2^20, half the lines near a plane
+  // made nearly parallel to it, and a third of the hits asked again with t_max or t_min 2^-30
+  // to 2^-52 of t from the entry. Each decision against exact::answer in rationals: the same
+  // hit or miss, the enclosure around the exact t, and the part entered through. The misses
+  // are counted by why: the line off the infinite cylinder (D̃), going away from the slab,
+  // leaving the cylinder before the cap's plane, or its entry at t_max or beyond.
+  std::mt19937_64 random(20261227);
+  std::uniform_real_distribution<double> unit(-1, 1), angle(-3.14159, 3.14159), inner(-0.9, 0.9);
+  std::uniform_int_distribution<int> offset(1, 56), back(0, 40), scale(-20, 20), relative(24, 55), kind(0, 7),
+      flat(1, 40), near_end(30, 52), path(0, 2), within(-4, 4);
+  std::bernoulli_distribution coin(0.5), exact_part(0.3), third(1.0 / 3);
+  using Outcome = detail::StaticFilter::Outcome;
+  long side_hits = 0, cap_hits = 0, off_line = 0, away = 0, past_side = 0, beyond = 0, per_path[3] = {0, 0, 0};
+  const auto decide = [&](int p, const Ray& r, const detail::RelativeRadii& k) {
+    if (p == 0) return detail::cylinder_bracket_filter<TransformKind::identity, true>(r, 0, k);
+    if (p == 1) {
+      return detail::cylinder_bracket_filter<TransformKind::translation, true>(r, 0x1p-53 * std::abs(r.origin.z()), k);
+    }
+    return detail::cylinder_bracket_filter<TransformKind::affine, true>(r, 0, k);
+  };
+  for (int i = 0; i < 8000; ++i) {
+    const double theta = angle(random), sign = coin(random) ? 1 : -1;
+    int b = back(random);
+    const int shape_of = kind(random), p = path(random);
+    detail::RelativeRadii k;
+    if (p == 2) {
+      k.linear = true;
+      k.origin = exact_part(random) ? 0.0 : std::ldexp(1.0, -relative(random));
+      k.direction = exact_part(random) ? 0.0 : std::ldexp(1.0, -relative(random));
+    }
+    // Offsets from the surface: 2^-1 to 2^-56, or (kinds 5 and 6) near what the brackets can
+    // tell apart, where the thresholds' margins decide.
+    double near = sign * std::ldexp(1.0, -offset(random));
+    double up = (coin(random) ? 1 : -1) * std::ldexp(1.0, -offset(random));
+    // The bracket's half-width is about 2^-width of the distance 2^b (2^-48 for the identity
+    // and a translation, 2^-42 and more for a linear transform).
+    const int width = p == 2 ? 42 : 48;
+    if (shape_of == 5) {  // g at the bracket's ends ≈ ±2√(2ε)·2^(b − width): a few u
+      b %= 15;
+      near = sign * std::ldexp(1.0, -(2 * b + 105 - 2 * width + within(random)));
+    } else if (shape_of == 6) {  // a rim within a few bracket widths
+      near = sign * std::ldexp(1.0, std::min(-1, b - width + within(random)));
+      up = (coin(random) ? 1 : -1) * std::ldexp(1.0, std::min(-1, b - width + within(random)));
+    }
+    Eigen::Vector3d d = Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized();
+    const double across = std::hypot(d.x(), d.y());
+    Eigen::Vector3d target;
+    switch (shape_of) {
+      case 0:
+      case 5:  // grazing the side: the line's closest approach to the axis 1 + near from it
+        if (across < 0.05) continue;
+        target = Eigen::Vector3d(-(1 + near) * d.y() / across, (1 + near) * d.x() / across, inner(random));
+        break;
+      case 1:
+      case 6:  // a rim, moved in or out and up or down
+        target = Eigen::Vector3d((1 + near) * std::cos(theta), (1 + near) * std::sin(theta), (coin(random) ? 1 : -1) + up);
+        break;
+      case 2:  // the side just inside or outside a cap's plane
+        target = Eigen::Vector3d(std::cos(theta), std::sin(theta), (coin(random) ? 1 : -1) * (1 + up));
+        break;
+      case 3:  // a cap near its edge
+        target = Eigen::Vector3d((1 - std::abs(near)) * std::cos(theta), (1 - std::abs(near)) * std::sin(theta),
+                                 coin(random) ? 1 : -1);
+        break;
+      case 7: {  // parallel to the caps' planes (ṽ_z = 0: the exact v_z's sign unknown), just
+                 // beyond one: from 2 away through near the axis, δ above the plane with δ
+                 // between the height's bound at the side's entry (about 1.01·r_v per unit of
+                 // t, the origin exact) and what v_z = ∓r_v drops over the chord (2·r_v per unit)
+        d.z() = 0;
+        d.normalize();
+        b = 1;
+        k.origin = 0;
+        const double delta = k.direction * detail::RelativeRadii::largest(d) * (1.2 + 0.3 * (unit(random) + 1));
+        target = Eigen::Vector3d(0.2 * unit(random), 0.2 * unit(random), (coin(random) ? 1 : -1) * (1 + delta));
+        break;
+      }
+      default:  // through the solid
+        target = Eigen::Vector3d(inner(random), inner(random), inner(random));
+    }
+    if (std::abs(target.z()) > 0.95 && d.z() != 0 && d.z() * d.z() < 0.5 && coin(random)) {
+      d.z() = std::ldexp(d.z(), -flat(random));
+    }
+    const double length = std::ldexp(1.0, scale(random));
+    Ray r{target - std::ldexp(1.0, b) * d, length * d};
+    detail::StaticFilter f = decide(p, r, k);
+    // Asked again with an end of the span near the entry.
+    if (f.outcome == Outcome::hit && third(random)) {
+      const double moved = f.t * (1 + (coin(random) ? 1 : -1) * std::ldexp(1.0, -near_end(random)));
+      (coin(random) ? r.t_max : r.t_min) = moved;
+      f = decide(p, r, k);
+    }
+    if (f.outcome == Outcome::undecided) continue;
+    const bool hit = f.outcome == Outcome::hit;
+    ++per_path[p];
+    const detail::Enclosure enclosed = detail::filter_enclosure<Cylinder>(f);
+    CAPTURE(i, p, r.origin.transpose(), r.direction.transpose(), r.t_min, r.t_max, k.origin, k.direction, hit, f.t,
+            f.error);
+    const auto check = [&](const exact::Rational (&eo)[3], const exact::Rational (&ev)[3]) {
+      exact::ExactRay exact_ray;
+      for (int j = 0; j < 3; ++j) {
+        exact_ray.o[j] = eo[j];
+        exact_ray.v[j] = ev[j];
+      }
+      const exact::ExactAnswer e = exact::answer(Cylinder{}, exact_ray, r);
+      REQUIRE(e.hit == hit);
+      if (!hit) return;
+      REQUIRE(enclosed.lo <= e.t_lo);
+      REQUIRE(enclosed.hi >= e.t_hi);
+      // The part it enters through: the side (0) or the cap of the normal's z (6 top, 5 bottom).
+      REQUIRE(e.part == (f.normal.z() == 0 ? 0 : f.normal.z() > 0 ? 6 : 5));
+    };
+    exact::Rational eo[3], ev[3];
+    for (int j = 0; j < 3; ++j) {
+      eo[j] = exact::rational(r.origin[j]);
+      ev[j] = exact::rational(r.direction[j]);
+    }
+    if (p == 0) {
+      check(eo, ev);
+    } else if (p == 1) {
+      for (int point = 0; point < 12; ++point) {
+        for (int j = 0; j < 3; ++j) {
+          const double side = point < 8 ? ((point >> j) & 1 ? 1.0 : -1.0) : unit(random);
+          eo[j] = exact::rational(r.origin[j]) +
+                  exact::rational(side) * exact::rational(std::abs(r.origin[j])) * exact::rational(0x1p-53);
+        }
+        check(eo, ev);
+      }
+    } else {
+      for_exact_rays_within(r.origin, r.direction, k.origin_radius(r.origin), k.direction_radius(r.direction), random,
+                            check);
+    }
+    if (hit) {
+      ++(f.normal.z() == 0 ? side_hits : cap_hits);
+      continue;
+    }
+    // Why it missed, from the kernel's doubles.
+    const double a = r.direction.x() * r.direction.x() + r.direction.y() * r.direction.y();
+    const double cross = r.origin.x() * r.direction.y() - r.origin.y() * r.direction.x();
+    Ray unbounded = r;
+    unbounded.t_max = std::numeric_limits<double>::infinity();
+    if (a - cross * cross < 0) {
+      ++off_line;
+    } else if (decide(p, unbounded, k).outcome == Outcome::hit) {
+      ++beyond;
+    } else {
+      const double dot = r.origin.x() * r.direction.x() + r.origin.y() * r.direction.y();
+      const double t = (-dot - std::sqrt(a - cross * cross)) / a, z = r.origin.z() + t * r.direction.z();
+      ++(z * r.direction.z() >= 0 ? away : past_side);
+    }
+  }
+  // Fails with the S̃ thresholds' y dropped (translation or linear), the linear m dropped or
+  // its E without |t|·r_v, y = 1.0·E, t̃ against t_min or t_max in place of the bracket's
+  // ends, the side's height tested at one end or the disk at the cap's t_lo in place of its
+  // t_hi (the part entered through), or ṽ_z ≥ −r_v taken for a line going away (each
+  // checked; the 16u margins taken as 0, the next test). Not with the translation's m
+  // dropped, nor the 4u of I and O (the thresholds' own roundings, within m's slack), nor
+  // `cap.lo >= side.hi` dropped, which the other conditions imply but for brackets that
+  // overlap by about ρ² of t.
+  // Coverage with this seed: 1526 side and 670 cap hits; misses: 521 off the infinite
+  // cylinder, 273 going away, 205 past the side, 155 at t_max or beyond; decided on the
+  // identity's path 1419 times, the translation's 1381, the linear one's 550.
+  CAPTURE(side_hits, cap_hits, off_line, away, past_side, beyond, per_path[0], per_path[1], per_path[2]);
+  CHECK(side_hits > 1000);
+  CHECK(cap_hits > 300);
+  CHECK(off_line > 300);
+  CHECK(away > 150);
+  CHECK(past_side > 100);
+  CHECK(beyond > 50);
+  for (const long n : per_path) CHECK(n > 500);
+}
+
+TEST_CASE("Certified, the cylinder's brackets at their thresholds' margins", "[certified][reference]") {
+  // cylinder_bracket_filter<identity> alone on exact rays made so that the signs at a
+  // bracket's ends are within a few u of deciding: lines grazing the side 1 − ε from the axis
+  // with ε ≈ 2^-(2b + 9) for origins 2^b back, where g at the ends (≈ 2√(2ε)·2^(b − 48)) is a
+  // few u, and lines through a rim moved 2^-48 to 2^-56 in or out and up or down with v_z
+  // flattened (2^-(5 + b) and below) so that z̃ at both ends is within a few u of ±1. Each
+  // decision against exact::answer: the same hit or miss, the enclosure around the exact t,
+  // and the part entered through.
+  std::mt19937_64 random(20261228);
+  std::uniform_real_distribution<double> unit(-1, 1), angle(-3.14159, 3.14159), inner(-0.9, 0.9);
+  std::uniform_int_distribution<int> back(0, 14), within(-4, 12), tiny(48, 56), flat(0, 12);
+  std::bernoulli_distribution coin(0.5);
+  long decided = 0, hits = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const int b = back(random);
+    Eigen::Vector3d d = Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized();
+    Eigen::Vector3d target;
+    if (i % 2 == 0) {
+      const double across = std::hypot(d.x(), d.y());
+      if (across < 0.05) continue;
+      const double near = (coin(random) ? 1 : -1) * std::ldexp(1.0, -(2 * b + 9 + within(random)));
+      target = Eigen::Vector3d(-(1 + near) * d.y() / across, (1 + near) * d.x() / across, inner(random));
+    } else {
+      const double theta = angle(random), near = (coin(random) ? 1 : -1) * std::ldexp(1.0, -tiny(random));
+      const double up = (coin(random) ? 1 : -1) * std::ldexp(1.0, -tiny(random));
+      target = Eigen::Vector3d((1 + near) * std::cos(theta), (1 + near) * std::sin(theta), (coin(random) ? 1 : -1) + up);
+      d.z() = std::ldexp(d.z(), -(5 + b + flat(random)));
+    }
+    const Ray r{target - std::ldexp(1.0, b) * d, d};
+    const detail::StaticFilter f = detail::cylinder_bracket_filter<TransformKind::identity, true>(r, 0, {});
+    if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
+    const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
+    ++decided;
+    hits += hit;
+    exact::ExactRay exact_ray;
+    for (int j = 0; j < 3; ++j) {
+      exact_ray.o[j] = exact::rational(r.origin[j]);
+      exact_ray.v[j] = exact::rational(r.direction[j]);
+    }
+    const exact::ExactAnswer e = exact::answer(Cylinder{}, exact_ray, r);
+    CAPTURE(i, r.origin.transpose(), r.direction.transpose(), hit, f.t, f.error);
+    REQUIRE(e.hit == hit);
+    if (!hit) continue;
+    const detail::Enclosure enclosed = detail::filter_enclosure<Cylinder>(f);
+    REQUIRE(enclosed.lo <= e.t_lo);
+    REQUIRE(enclosed.hi >= e.t_hi);
+    REQUIRE(e.part == (f.normal.z() == 0 ? 0 : f.normal.z() > 0 ? 6 : 5));
+  }
+  // Fails with the S̃ thresholds' 16u margins taken as 0 and with the side's height tested at
+  // one end only (checked). Coverage with this seed:
+  // 89440 decided, 39414 of them hits.
+  CAPTURE(decided, hits);
+  CHECK(decided > 60000);
+  CHECK(hits > 25000);
 }
 
 TEST_CASE("Certified, the disk's rim decision holds for every object ray within the radii", "[certified]") {

@@ -667,14 +667,21 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
     if constexpr (std::is_same_v<Shape, Sphere>) {
       f = detail::sphere_static_filter(object_ray, prepared.filter);
     } else if constexpr (std::is_same_v<Shape, Cylinder>) {
-      // No radii under any transform: under a translation the filter's rounding terms also
-      // cover an exact origin within u·|õ_i| of the kernel's õ = fl(o + x) in each component,
-      // with x = −c exactly and the direction exact, and its slab takes u·|õ_z| (certified/fast
-      // in rayform bench: the translation row 1.74 → 1.64); under a linear transform the
-      // instance's relative radii (RelativeRadii) replace the world ray's (docs/accuracy.md).
+      // The brackets first (cylinder_bracket_filter: the kernel's entry proved by signs at
+      // two doubles either side of it), the span filter where they cannot decide. No radii
+      // under the identity or a translation: the thresholds and the span filter's rounding
+      // terms also cover an exact origin within u·|õ_i| of the kernel's õ = fl(o + x), with x
+      // = −c exactly and the direction exact, and its slab takes u·|õ_z|; under a linear
+      // transform the instance's relative radii (RelativeRadii, docs/accuracy.md).
       const bool translated = m.kind() == TransformKind::translation;
       const double slab_ro = translated ? detail::k_filter_u * std::abs(object_ray.origin.z()) : 0.0;
-      f = detail::cylinder_static_filter(object_ray, 0, 0, slab_ro, prepared.filter);
+      if (m.kind() == TransformKind::identity) {
+        f = detail::cylinder_bracket_filter<TransformKind::identity>(object_ray, slab_ro, prepared.filter);
+      } else if (translated) {
+        f = detail::cylinder_bracket_filter<TransformKind::translation>(object_ray, slab_ro, prepared.filter);
+      } else {
+        f = detail::cylinder_bracket_filter<TransformKind::affine>(object_ray, slab_ro, prepared.filter);
+      }
     } else if constexpr (std::is_same_v<Shape, Cone>) {
       // Under a translation no radii, as the cylinder's: the filter's bounds for a translated
       // origin (static_filter.hpp). Until 2026-12-24 the box's radius u·‖õ‖∞, whose input

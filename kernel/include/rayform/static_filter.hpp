@@ -989,6 +989,190 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   return cylinder_static_filter<true>(r, 0, 0, slab_ro, k, xy_ro);
 }
 
+/// The cylinder's first filter in the certified query, by brackets: the exact crossing that
+/// the kernel's t̃ stands for is put between t_lo = fl(t̃ − R) and t_hi = fl(t̃ + R) by signs
+/// at those two doubles, rather than by bounds on the quadratic's coefficients, its roots'
+/// quotients and the slab's crossings (cylinder_static_filter). Any R is sound; R = ρ·|t̃| with
+/// ρ = 2^-48 for the identity and a translation, and 2^-42 + 16·(origin + direction) of the
+/// instance's relative radii for a linear transform (Kind = affine stands for rigid,
+/// similarity and affine). The facts (docs/accuracy.md, "The cylinder's brackets"):
+/// - g(t) = x*(t)² + y*(t)² − 1 on the exact line is a convex quadratic, so g(t_lo) > 0 >
+///   g(t_hi) puts its smaller root t₁* in (t_lo, t_hi), with g > 0 before it: the line enters
+///   the infinite solid x² + y² ≤ 1 there, and no cap point (inside that solid) is crossed
+///   before. z*(t) is linear: the same side of a height at t_lo and t_hi is that side on all
+///   of [t_lo, t_hi], and opposite sides put the plane's crossing in (t_lo, t_hi).
+/// - Signs from the kernel's doubles at a double t: p̃_i = fl(õ_i + t·ṽ_i) (one fused
+///   multiply-add) is within u·|p̃_i| + e of the exact line's p*_i(t) (+2^-1075 for a
+///   subnormal), with e = 0 for the identity (õ, ṽ exact), e = u·|õ_i| for a translation
+///   (õ = fl(o + x), x = −c exactly, ṽ exact) and e = r_o + |t|·r_v for a linear transform
+///   (RelativeRadii: every component of õ within r_o, of ṽ within r_v). S̃ = fl(x̃² + ỹ²) is
+///   within γ₂ of x̃² + ỹ², so g > 0 where S̃ > A and g < 0 where S̃ < B, with A = fl(fl(y² +
+///   y) + fl(1 + 16u)), B = fl(fl(1 − 16u) − y) and y at least twice the 2-norm of e's x and
+///   y parts with 2^-5 to spare: y = 2.1u·(|õ_x| + |õ_y|) for a translation, 3.1·E with E =
+///   r_o + 1.0001·(|t̃| + R)·r_v ≥ the linear e at both ends (2√2 < 3.1/(1 + 2^-5)). That is
+///   the sphere's argument in two dimensions: |p*_xy| ≥ (1 − u)·|p̃_xy| − z and ≤ (1 + u)·
+///   |p̃_xy| + z for z = |e_xy|₂, and A ≥ (1 + 5.01u)·(1 + z)² + 2^-1070, B ≤ (1 − 5.01u)·(1 −
+///   2z), the thresholds' own roundings inside the 16u − 5.01u margins. Likewise z* < 1 where
+///   z̃ < I and z* > 1 where z̃ > O (and so for −z̃ and −1), with I = fl(fl(1 − 4u) − m), O =
+///   fl(fl(1 + 4u) + m), m = 1.5u·|õ_z| for a translation and 1.01·E for a linear transform:
+///   the fused multiply-add rounds the value õ_z + t·ṽ_z within e_z of z*, and rounding is
+///   monotone, so z̃ < I ⇒ õ_z + t·ṽ_z < I ⇒ z* < I + e_z ≤ 1. For the identity I = O = 1.
+/// The cases, for a line with D̃ ≥ 0 and ã > 0 and the kernel's entry root t̃₁ = q̃ < 0 ? q̃/ã :
+/// c̃/q̃ (the smaller root, as in entry_filter) bracketed by g's signs:
+/// - z* strictly inside (−1, 1) at both ends: t₁* is on the side and is the entry;
+/// - above the slab at both ends (z* > 1): for v*_z ≥ 0 (ṽ_z ≥ r_v) z stays above on [t₁*,
+///   t₂*], a miss; for ṽ_z < 0 the top cap decides (its bracket proves v*_z < 0). Below:
+///   ṽ_z ≤ −r_v a miss, ṽ_z > 0 the bottom cap;
+/// - a cap h (the plane the line crosses into the slab through): its crossing t̃_h =
+///   plane_crossing bracketed by z's sides (beyond h at t_lo, inside at t_hi). z* beyond h at
+///   the side's t_hi puts t_h* after it, so g < 0 at the cap's t_hi puts t_h* in (t₁*, t₂*),
+///   inside the open disk: the entry. g > 0 at the cap's t_lo with t_lo ≥ the side's t_hi
+///   puts t_lo past t₂*: the line leaves the infinite solid before it reaches the slab, a
+///   miss.
+/// An entry bracketed in (t_min, t_max) is the hit (the line is outside the solid before it),
+/// with [t_lo, t_hi] as its enclosure; one at t_max or beyond is a miss. D̃ < −E_D is
+/// cylinder_static_filter's miss (the same bound, under the identity and a translation; a
+/// linear transform's D̃ < 0 goes to that filter, whose E_D has the radii). Everything else
+/// (tangency, a rim, a ray from inside, an entry at t_min, a line parallel to the axis, NaN)
+/// goes to cylinder_static_filter, with `slab_ro` = u·|õ_z| under a translation and the
+/// instance's radii `k`; with `Alone` (the tests') it is undecided instead.
+template <TransformKind Kind, bool Alone = false>
+RAYFORM_INLINE StaticFilter cylinder_bracket_filter(const Ray& r, double slab_ro, const RelativeRadii& k) {
+  constexpr bool translated = Kind == TransformKind::translation;
+  constexpr bool linear = Kind != TransformKind::identity && !translated;
+  using Outcome = StaticFilter::Outcome;
+  constexpr double u = k_filter_u, safety = k_filter_safety;
+  const Eigen::Vector3d& o = r.origin;
+  const Eigen::Vector3d& v = r.direction;
+  StaticFilter out;
+  const double a = v.x() * v.x() + v.y() * v.y();
+  const double cross = o.x() * v.y() - o.y() * v.x();
+  const double discriminant = a - cross * cross;
+  if (linear && discriminant < 0) {
+    if constexpr (Alone) return out;
+    return cylinder_static_filter(r, 0, 0, slab_ro, k);  // its E_D has the radii's parts
+  }
+  if (discriminant < 0) {
+    // cylinder_static_filter's E_D with r_o = r_v = 0 (its translation's bounds as well).
+    const double n_ov = (std::abs(o.x()) + std::abs(o.y())) * (std::abs(v.x()) + std::abs(v.y()));
+    const double n_v = std::abs(v.x()) + std::abs(v.y()), w = std::abs(cross);
+    const double rounding_d =
+        (4 * u * (n_v * n_v) + 3 * u * (w * w)) + (8 * u * (w * n_ov) + 16 * u * u * (n_ov * n_ov));
+    if (discriminant < -(safety * (rounding_d + k_filter_tiny))) {
+      out.outcome = Outcome::miss;
+      return out;
+    }
+    if constexpr (Alone) return out;
+    return cylinder_static_filter(r, 0, 0, slab_ro, k);
+  }
+  // Thresholds on S̃ and z̃ (above): constants for the identity, the ray's for a translation,
+  // and for a linear transform the ray's at each bracket's t. For the identity z̃ = fl(z*) at
+  // the double t, and rounding is monotone: z̃ < 1 ⇒ z* < 1, z̃ > 1 ⇒ z* > 1, no margin.
+  constexpr double z_margin = Kind == TransformKind::identity ? 0.0 : 4 * u;
+  double above = 1 + 16 * u, below = 1 - 16 * u, inside = 1 - z_margin, outside = 1 + z_margin;
+  if constexpr (translated) {
+    const double y = 2.1 * u * (std::abs(o.x()) + std::abs(o.y()));
+    above = std::fma(y, y, y) + above;
+    below = below - y;
+    const double m = 1.5 * u * std::abs(o.z());
+    inside = inside - m;
+    outside = outside + m;
+  }
+  const double r_o = linear ? k.origin_radius(o) : 0.0, r_v = linear ? k.direction_radius(v) : 0.0;
+  // The bracket's half-width relative to |t̃| (any width is sound; docs/accuracy.md has how
+  // these were chosen): 2^-48 for the identity and a translation, which decides 99.3% of the
+  // benign suite's hits with enclosures a median 0.66 of the span filter's; for a linear
+  // transform 2^-42 plus 16 times the radii's relative constants, 97–99% of the hits with
+  // enclosures a median 1.3–1.8 of its (2^-42 alone decides 49% under an affine transform).
+  const double relative = linear ? 0x1p-42 + 16 * (k.origin + k.direction) : 0x1p-48;
+  struct Ends {
+    double radius, lo, hi, s_lo, s_hi, z_lo, z_hi, above, below, inside, outside;
+  };
+  const auto ends = [&](double t) RAYFORM_INLINE_LAMBDA {
+    const double radius = relative * std::abs(t);
+    Ends e{radius, t - radius, t + radius, 0, 0, 0, 0, above, below, inside, outside};
+    const auto square = [&](double at_t) RAYFORM_INLINE_LAMBDA {
+      const double x = std::fma(at_t, v.x(), o.x()), y = std::fma(at_t, v.y(), o.y());
+      return std::fma(x, x, y * y);
+    };
+    e.s_lo = square(e.lo);
+    e.s_hi = square(e.hi);
+    e.z_lo = std::fma(e.lo, v.z(), o.z());
+    e.z_hi = std::fma(e.hi, v.z(), o.z());
+    if constexpr (linear) {
+      // The error at either end, |t| + radius ≥ |lo|, |hi|; 1.0001 covers the roundings.
+      const double error = r_o + 1.0001 * (std::abs(t) + radius) * r_v, y = 3.1 * error, m = 1.01 * error;
+      e.above = std::fma(y, y, y) + above;
+      e.below = below - y;
+      e.inside = inside - m;
+      e.outside = outside + m;
+    }
+    return e;
+  };
+  // An entry bracketed by [lo, hi]: the hit inside (t_min, t_max), a miss at t_max or beyond.
+  const auto enter = [&](double t, const Ends& e, const Eigen::Vector3d& p, const Eigen::Vector3d& normal)
+                         RAYFORM_INLINE_LAMBDA {
+    if (e.lo > r.t_min && e.hi < r.t_max) {
+      out.outcome = Outcome::hit;
+      out.t = t;
+      out.error = e.radius;  // the enclosure [fl(t̃ − R), fl(t̃ + R)] = [lo, hi] (filter_enclosure)
+      out.point = p;
+      out.normal = normal;
+      return true;
+    }
+    if (e.lo >= r.t_max) {
+      out.outcome = Outcome::miss;
+      return true;
+    }
+    return false;
+  };
+  if (a > 0) {
+    const double b = o.x() * v.x() + o.y() * v.y();
+    const double c = o.x() * o.x() + o.y() * o.y() - 1;
+    const double q = -(b + std::copysign(std::sqrt(discriminant), b));  // quadratic_roots' q̃
+    const double t = q < 0 ? q / a : c / q;
+    const Ends side = ends(t);
+    if (side.s_lo > side.above && side.s_hi < side.below) {
+      double height = 0;  // the cap that decides, if any
+      if (std::abs(side.z_lo) < side.inside && std::abs(side.z_hi) < side.inside) {
+        const Eigen::Vector3d p = at(r, t);
+        if (enter(t, side, p, nonzero_normal(Eigen::Vector3d(p.x(), p.y(), 0), v))) return out;
+      } else if (side.z_lo > side.outside && side.z_hi > side.outside) {
+        if (v.z() >= r_v) {  // the exact v_z ≥ 0
+          out.outcome = Outcome::miss;
+          return out;
+        }
+        height = v.z() < 0 ? 1 : 0;  // the cap's bracket decides v_z's sign itself
+      } else if (-side.outside > side.z_lo && -side.outside > side.z_hi) {
+        if (v.z() <= -r_v) {
+          out.outcome = Outcome::miss;
+          return out;
+        }
+        height = v.z() > 0 ? -1 : 0;
+      }
+      if (height != 0) {
+        const double t_h = plane_crossing(r, height);
+        const Ends cap = ends(t_h);
+        // Outside the slab at lo (beyond `height`), inside it at hi.
+        const bool crossing = height > 0 ? (cap.z_lo > cap.outside && cap.z_hi < cap.inside)
+                                         : (-cap.outside > cap.z_lo && cap.z_hi > -cap.inside);
+        if (crossing) {
+          // g < 0 at the cap's hi alone suffices: z* beyond the plane at the side's hi puts
+          // t_h* past it, so t₁* < side.hi < t_h* < cap.hi < t₂*.
+          if (cap.s_hi < cap.below) {
+            if (enter(t_h, cap, point_on_plane(r, t_h, height), Eigen::Vector3d(0, 0, height))) return out;
+          } else if (cap.s_lo > cap.above && cap.lo >= side.hi) {
+            out.outcome = Outcome::miss;
+            return out;
+          }
+        }
+      }
+    }
+  }
+  if constexpr (Alone) return out;
+  return cylinder_static_filter(r, 0, 0, slab_ro, k);
+}
+
 /// A radius r_o for a translation's object origin: õ = fl(o + x) with x = −c exactly
 /// (Transform's invariant) is one rounded addition from the exact o − c, so within u·|õ_i| ≤
 /// u·‖õ‖∞ of it in each component. The product with the safety factor rounds, but rounding is
