@@ -134,6 +134,33 @@ void require_within(const Ray& r, const exact::ExactRay& e, const exact::Rationa
   }
 }
 
+/// The double ray r itself, as an exact ray.
+exact::ExactRay exact_copy(const Ray& r) {
+  exact::ExactRay e;
+  for (int i = 0; i < 3; ++i) {
+    e.o[i] = exact::rational(r.origin[i]);
+    e.v[i] = exact::rational(r.direction[i]);
+  }
+  return e;
+}
+
+/// Requires a filter's decision f (a hit or a miss) to be the exact answer e: the same hit or
+/// miss, and for a hit the enclosure the certified query returns (filter_enclosure) around
+/// the exact t.
+template <class Shape>
+void require_decided_as(const detail::StaticFilter& f, const exact::ExactAnswer& e) {
+  const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
+  REQUIRE(e.hit == hit);
+  if (!hit) return;
+  const detail::Enclosure enclosed = detail::filter_enclosure<Shape>(f);
+  REQUIRE(enclosed.lo <= e.t_lo);
+  REQUIRE(enclosed.hi >= e.t_hi);
+}
+
+/// The exact reference's part number for a cylinder hit with the filter's normal: the side (0)
+/// or the cap of the normal's z (6 top, 5 bottom; certified_exact.hpp's face_part).
+int cylinder_part(const detail::StaticFilter& f) { return f.normal.z() == 0 ? 0 : f.normal.z() > 0 ? 6 : 5; }
+
 struct HitCounts {
   long hits = 0, misses = 0;
 };
@@ -779,18 +806,8 @@ TEST_CASE("Certified, the cone's filter on an exact object ray: right on every f
       if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
       const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
       ++(hit ? hits : misses);
-      exact::ExactRay exact_ray;
-      for (int k = 0; k < 3; ++k) {
-        exact_ray.o[k] = exact::rational(r.origin[k]);
-        exact_ray.v[k] = exact::rational(r.direction[k]);
-      }
-      const exact::ExactAnswer e = exact::answer(Cone{}, exact_ray, r);
       CAPTURE(r.origin.transpose(), r.direction.transpose(), r.t_min, r.t_max, hit, f.t, f.error);
-      REQUIRE(e.hit == hit);
-      if (!hit) continue;
-      const detail::Enclosure enclosed = detail::filter_enclosure<Cone>(f);
-      REQUIRE(enclosed.lo <= e.t_lo);
-      REQUIRE(enclosed.hi >= e.t_hi);
+      require_decided_as<Cone>(f, exact::answer(Cone{}, exact_copy(r), r));
     }
   }
   // Coverage: both outcomes decided often (1185 hits and 740 misses with this seed).
@@ -843,18 +860,8 @@ TEST_CASE("Certified, the cylinder's discriminant bound on exact rays grazing th
     }
     const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
     ++(hit ? hits : misses);
-    exact::ExactRay exact_ray;
-    for (int k = 0; k < 3; ++k) {
-      exact_ray.o[k] = exact::rational(r.origin[k]);
-      exact_ray.v[k] = exact::rational(r.direction[k]);
-    }
-    const exact::ExactAnswer e = exact::answer(Cylinder{}, exact_ray, r);
     CAPTURE(i, r.origin.transpose(), r.direction.transpose(), hit, f.t, f.error);
-    REQUIRE(e.hit == hit);
-    if (!hit) continue;
-    const detail::Enclosure enclosed = detail::filter_enclosure<Cylinder>(f);
-    REQUIRE(enclosed.lo <= e.t_lo);
-    REQUIRE(enclosed.hi >= e.t_hi);
+    require_decided_as<Cylinder>(f, exact::answer(Cylinder{}, exact_copy(r), r));
   }
   // Coverage: 5666 hits and 5749 misses decided with this seed.
   // The fallback's entry filter decided 239 of the undecided rays; without that stage in
@@ -1118,38 +1125,32 @@ TEST_CASE("Certified, the cylinder's brackets hold for the exact ray, for every 
     if (f.outcome == Outcome::undecided) continue;
     const bool hit = f.outcome == Outcome::hit;
     ++per_path[p];
-    const detail::Enclosure enclosed = detail::filter_enclosure<Cylinder>(f);
     CAPTURE(i, p, r.origin.transpose(), r.direction.transpose(), r.t_min, r.t_max, k.origin, k.direction, hit, f.t,
             f.error);
+    const auto check_ray = [&](const exact::ExactRay& exact_ray) {
+      const exact::ExactAnswer e = exact::answer(Cylinder{}, exact_ray, r);
+      require_decided_as<Cylinder>(f, e);
+      if (hit) REQUIRE(e.part == cylinder_part(f));  // the part entered through
+    };
     const auto check = [&](const exact::Rational (&eo)[3], const exact::Rational (&ev)[3]) {
       exact::ExactRay exact_ray;
       for (int j = 0; j < 3; ++j) {
         exact_ray.o[j] = eo[j];
         exact_ray.v[j] = ev[j];
       }
-      const exact::ExactAnswer e = exact::answer(Cylinder{}, exact_ray, r);
-      REQUIRE(e.hit == hit);
-      if (!hit) return;
-      REQUIRE(enclosed.lo <= e.t_lo);
-      REQUIRE(enclosed.hi >= e.t_hi);
-      // The part it enters through: the side (0) or the cap of the normal's z (6 top, 5 bottom).
-      REQUIRE(e.part == (f.normal.z() == 0 ? 0 : f.normal.z() > 0 ? 6 : 5));
+      check_ray(exact_ray);
     };
-    exact::Rational eo[3], ev[3];
-    for (int j = 0; j < 3; ++j) {
-      eo[j] = exact::rational(r.origin[j]);
-      ev[j] = exact::rational(r.direction[j]);
-    }
     if (p == 0) {
-      check(eo, ev);
+      check_ray(exact_copy(r));
     } else if (p == 1) {
+      exact::ExactRay moved = exact_copy(r);
       for (int point = 0; point < 12; ++point) {
         for (int j = 0; j < 3; ++j) {
           const double side = point < 8 ? ((point >> j) & 1 ? 1.0 : -1.0) : unit(random);
-          eo[j] = exact::rational(r.origin[j]) +
-                  exact::rational(side) * exact::rational(std::abs(r.origin[j])) * exact::rational(0x1p-53);
+          moved.o[j] = exact::rational(r.origin[j]) +
+                       exact::rational(side) * exact::rational(std::abs(r.origin[j])) * exact::rational(0x1p-53);
         }
-        check(eo, ev);
+        check_ray(moved);
       }
     } else {
       for_exact_rays_within(r.origin, r.direction, k.origin_radius(r.origin), k.direction_radius(r.direction), random,
@@ -1229,19 +1230,10 @@ TEST_CASE("Certified, the cylinder's brackets at their thresholds' margins", "[c
     const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
     ++decided;
     hits += hit;
-    exact::ExactRay exact_ray;
-    for (int j = 0; j < 3; ++j) {
-      exact_ray.o[j] = exact::rational(r.origin[j]);
-      exact_ray.v[j] = exact::rational(r.direction[j]);
-    }
-    const exact::ExactAnswer e = exact::answer(Cylinder{}, exact_ray, r);
     CAPTURE(i, r.origin.transpose(), r.direction.transpose(), hit, f.t, f.error);
-    REQUIRE(e.hit == hit);
-    if (!hit) continue;
-    const detail::Enclosure enclosed = detail::filter_enclosure<Cylinder>(f);
-    REQUIRE(enclosed.lo <= e.t_lo);
-    REQUIRE(enclosed.hi >= e.t_hi);
-    REQUIRE(e.part == (f.normal.z() == 0 ? 0 : f.normal.z() > 0 ? 6 : 5));
+    const exact::ExactAnswer e = exact::answer(Cylinder{}, exact_copy(r), r);
+    require_decided_as<Cylinder>(f, e);
+    if (hit) REQUIRE(e.part == cylinder_part(f));  // the part entered through
   }
   // Fails with the S̃ thresholds' 16u margins taken as 0 and with the side's height tested at
   // one end only (checked). Coverage with this seed:

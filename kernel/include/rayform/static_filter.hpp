@@ -871,6 +871,15 @@ inline RelativeRadii relative_radius_constants(double rho_o, double sigma_o, dou
   return k;
 }
 
+/// The rounding part of the cylinder's E_D (before the safety factor), over the xy 1-norms'
+/// product n_ov = n_o·n_v, n_v and W = |w̃| (the derivation: docs/accuracy.md, "the cylinder's
+/// discriminant"); cylinder_static_filter adds the input part, and its identity and
+/// translation bound, which the brackets share, is this alone.
+RAYFORM_INLINE double cylinder_rounding_d(double n_v, double n_ov, double w) {
+  constexpr double u = k_filter_u;
+  return (4 * u * (n_v * n_v) + 3 * u * (w * w)) + (8 * u * (w * n_ov) + 16 * u * u * (n_ov * n_ov));
+}
+
 /// The cylinder's static filter: the solid x² + y² ≤ 1 cut by the slab (span_filter).
 /// - The side's quadratic in x, y is the sphere's in two dimensions, with the same bounds over
 ///   the xy 1-norms n_o, n_v: E_a = (2n_v + d_v)·d_v + 3u·ã, E_b = Δw + 4u·n_o·n_v, E_c =
@@ -937,8 +946,7 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
     input_b = dw;
   }
   const double e_a = safety * (input_a + 3 * u * a + tiny);
-  const double rounding_d = (4 * u * (n_v * n_v) + 3 * u * (w * w)) + (8 * u * (w * n_ov) + 16 * u * u * (n_ov * n_ov));
-  const double e_d = safety * (input_d + rounding_d + tiny);
+  const double e_d = safety * (input_d + cylinder_rounding_d(n_v, n_ov, w) + tiny);
   const double c = o.x() * o.x() + o.y() * o.y() - 1;
   const double e_c = safety * (input_c + (6 * u * (n_o * n_o) + 4 * u) + tiny);
   if (a == 0) {
@@ -1054,11 +1062,8 @@ RAYFORM_INLINE StaticFilter cylinder_bracket_filter(const Ray& r, double slab_ro
   }
   if (discriminant < 0) {
     // cylinder_static_filter's E_D with r_o = r_v = 0 (its translation's bounds as well).
-    const double n_ov = (std::abs(o.x()) + std::abs(o.y())) * (std::abs(v.x()) + std::abs(v.y()));
-    const double n_v = std::abs(v.x()) + std::abs(v.y()), w = std::abs(cross);
-    const double rounding_d =
-        (4 * u * (n_v * n_v) + 3 * u * (w * w)) + (8 * u * (w * n_ov) + 16 * u * u * (n_ov * n_ov));
-    if (discriminant < -(safety * (rounding_d + k_filter_tiny))) {
+    const double n_v = std::abs(v.x()) + std::abs(v.y()), n_ov = (std::abs(o.x()) + std::abs(o.y())) * n_v;
+    if (discriminant < -(safety * (cylinder_rounding_d(n_v, n_ov, std::abs(cross)) + k_filter_tiny))) {
       out.outcome = Outcome::miss;
       return out;
     }
