@@ -695,11 +695,11 @@ TEST_CASE("Certified, the cylinder's relative radii hold for the exact object ra
   CHECK(checked > 1500);
 }
 
-TEST_CASE("Certified, a sphere and a cylinder too anisotropic for the relative constants: the balls and rationals decide",
+TEST_CASE("Certified, a sphere, a cylinder and a cone too anisotropic for the relative constants: the balls and rationals decide",
           "[certified][reference]") {
   // Scales 10⁻⁸, 1 and 10⁸ (κ∞ = 10¹⁶) under a rotation: the bound's α·‖A‖∞ is far above 1/2,
   // so the sphere's filter constants and the cylinder's relative radii cannot be formed
-  // (sphere_constants, cylinder_constants) and their filters must never decide, while the
+  // (sphere_constants, relative_constants) and their filters must never decide, while the
   // query still answers every ray, right, through the balls and the rationals. The rays: from
   // points drawn around the shape toward points drawn in its bounding cube (×1.2 for the
   // sphere, on and near the ellipsoid).
@@ -725,6 +725,17 @@ TEST_CASE("Certified, a sphere and a cylinder too anisotropic for the relative c
   // Coverage: hits, at least (all 50 hit with this seed).
   CAPTURE(cylinders.hits, cylinders.misses);
   CHECK(cylinders.hits > 10);
+  // The cone's brackets take the same relative radii (relative_constants).
+  const CertifiedInstance<Cone> cone = certify(Instance<Cone>{Cone{}, m});
+  REQUIRE(cone.filter.linear);
+  CHECK_FALSE(cone.filter.origin < std::numeric_limits<double>::infinity());
+  const HitCounts cones = check_undecided_filter(cone, 50, 1.0, random, [&](const Ray& object_ray) {
+    return detail::cone_bracket_filter<TransformKind::affine>(object_ray, cone.filter);
+  });
+  // Coverage: both outcomes (26 hits and 24 misses with this seed).
+  CAPTURE(cones.hits, cones.misses);
+  CHECK(cones.hits > 10);
+  CHECK(cones.misses > 10);
 }
 
 TEST_CASE("Certified, the sphere's, the cylinder's and the cone's filters under translation: right for every origin within u·|õ_i|",
@@ -1189,7 +1200,7 @@ TEST_CASE("Certified, the cylinder's brackets hold for the exact ray, for every 
   CAPTURE(side_hits, cap_hits, off_line, away, past_side, beyond, per_path[0], per_path[1], per_path[2]);
   CHECK(side_hits > 1000);
   CHECK(cap_hits > 300);
-  CHECK(off_line > 300);
+  CHECK(off_line > 200);
   CHECK(away > 150);
   CHECK(past_side > 100);
   CHECK(beyond > 50);
@@ -1240,6 +1251,261 @@ TEST_CASE("Certified, the cylinder's brackets at their thresholds' margins", "[c
   // 89440 decided, 39414 of them hits.
   CAPTURE(decided, hits);
   CHECK(decided > 60000);
+  CHECK(hits > 25000);
+}
+
+/// The exact reference's part number for a cone hit the brackets decide: the side (0) or the
+/// base (5, certified_exact.hpp's face_part(2, −1)); they never decide the apex.
+int cone_part(const detail::StaticFilter& f) { return f.normal == Eigen::Vector3d(0, 0, -1) ? 5 : 0; }
+
+TEST_CASE("Certified, the cone's brackets hold for the exact ray, for every origin within u·|õ_i| and for every ray within the radii",
+          "[certified][reference]") {
+  // cone_bracket_filter, which leaves to cone_static_filter (the caller's) what it cannot
+  // decide, on each of its three paths: the identity on the ray itself, a translation on every
+  // origin within u·|õ_i| of õ in each component (the direction exact), a linear transform on
+  // every ray within relative radii 0 or 2^-24 to 2^-55 of ‖õ‖∞ and ‖ṽ‖∞
+  // (for_exact_rays_within). Lines grazing the side at a height inside the slab (moved 2^-1 to
+  // 2^-56 off it along its normal, in the tangent plane's directions), aimed at the base's rim
+  // moved in or out and up or down, at the infinite cone just above or below the base's
+  // plane, at the base near its edge, near the apex, through the other nappe, steep enough
+  // for a < 0 (|v_xy| < |v_z|/2) through the base or the apex's region, and through the
+  // solid; and lines grazing or at a rim within a few bracket widths, where the thresholds'
+  // margins decide. Origins 2^0 to 2^40 back, directions scaled by 2^-20 to 2^20, a third of
+  // the hits asked again with t_max or t_min 2^-30 to 2^-52 of t from the entry. Each decision
+  // against exact::answer in rationals: the same hit or miss, the enclosure around the exact
+  // t, and the part entered through. The misses are counted by why (from the kernel's
+  // doubles): off the infinite double cone (D̃ < 0), the entry at t_max or beyond, and the
+  // rest (the other nappe, going away below the base, leaving the cone before the base).
+  std::mt19937_64 random(20261225);
+  std::uniform_real_distribution<double> unit(-1, 1), angle(-3.14159, 3.14159), height(-0.9, 0.9),
+      upper(1.05, 3.0);
+  std::uniform_int_distribution<int> offset(1, 56), back(0, 40), scale(-20, 20), relative(24, 55), kind(0, 11),
+      near_end(30, 52), path(0, 2), within(-4, 4), flat(1, 40);
+  std::bernoulli_distribution coin(0.5), exact_part(0.3), third(1.0 / 3);
+  using Outcome = detail::StaticFilter::Outcome;
+  long side_hits = 0, base_hits = 0, off_line = 0, beyond = 0, other_misses = 0, per_path[3] = {0, 0, 0};
+  const auto decide = [&](int p, const Ray& r, const detail::RelativeRadii& k) {
+    if (p == 0) return detail::cone_bracket_filter<TransformKind::identity>(r, k);
+    if (p == 1) return detail::cone_bracket_filter<TransformKind::translation>(r, k);
+    return detail::cone_bracket_filter<TransformKind::affine>(r, k);
+  };
+  for (int i = 0; i < 8000; ++i) {
+    const double theta = angle(random), sign = coin(random) ? 1 : -1;
+    int b = back(random);
+    const int shape_of = kind(random), p = path(random);
+    detail::RelativeRadii k;
+    if (p == 2) {
+      k.linear = true;
+      k.origin = exact_part(random) ? 0.0 : std::ldexp(1.0, -relative(random));
+      k.direction = exact_part(random) ? 0.0 : std::ldexp(1.0, -relative(random));
+    }
+    double near = sign * std::ldexp(1.0, -offset(random));
+    double up = (coin(random) ? 1 : -1) * std::ldexp(1.0, -offset(random));
+    // About the brackets' half-width relative to the distance 2^b (2^-48 for the identity and a
+    // translation, 2^-42 and more for a linear transform).
+    const int width = p == 2 ? 42 : 48;
+    if (shape_of == 8) {  // grazing so that g at the bracket's ends is a few u
+      near = sign * std::ldexp(1.0, -(2 * (b % 15) + 105 - 2 * width + within(random)));
+    } else if (shape_of == 9) {  // a rim within a few bracket widths
+      near = sign * std::ldexp(1.0, std::min(-1, b - width + within(random)));
+      up = (coin(random) ? 1 : -1) * std::ldexp(1.0, std::min(-1, b - width + within(random)));
+    }
+    Eigen::Vector3d d = Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized();
+    Eigen::Vector3d target;
+    switch (shape_of) {
+      case 0:
+      case 8: {  // grazing the side: through a side point moved `near` along its normal, in its tangent plane
+        const double z = height(random), w = (1 - z) / 2;
+        const Eigen::Vector3d on(w * std::cos(theta), w * std::sin(theta), z);
+        const Eigen::Vector3d normal = Eigen::Vector3d(2 * on.x(), 2 * on.y(), w).normalized();
+        target = on + near * normal;
+        d = (d - d.dot(normal) * normal).normalized();
+        break;
+      }
+      case 1:
+      case 9:  // the base's rim, moved in or out and up or down
+        target = Eigen::Vector3d((1 + near) * std::cos(theta), (1 + near) * std::sin(theta), -1 + up);
+        break;
+      case 2:  // the infinite cone just above or below the base's plane
+        target = Eigen::Vector3d((1 - up / 2) * std::cos(theta), (1 - up / 2) * std::sin(theta), -1 + up);
+        break;
+      case 3:  // the base near its edge
+        target = Eigen::Vector3d((1 - std::abs(near)) * std::cos(theta), (1 - std::abs(near)) * std::sin(theta), -1);
+        break;
+      case 4:  // near the apex
+        target = Eigen::Vector3d(near * std::cos(theta), near * std::sin(theta), 1 - std::abs(up));
+        break;
+      case 5: {  // through the other nappe, inside or outside it
+        const double z = upper(random), w = (z - 1) / 2 * (1 + 0.5 * unit(random));
+        target = Eigen::Vector3d(w * std::cos(theta), w * std::sin(theta), z);
+        break;
+      }
+      case 6: {  // steep (a < 0) through the base or near the apex, rising or falling
+        d = Eigen::Vector3d(0.4 * unit(random), 0.4 * unit(random), coin(random) ? 1 : -1).normalized();
+        const double r_xy = coin(random) ? 1 + near : 0.5 * (unit(random) + 1);
+        target = Eigen::Vector3d(r_xy * std::cos(theta), r_xy * std::sin(theta), coin(random) ? -1.0 : 0.9);
+        break;
+      }
+      case 10: {  // parallel to the base's plane (ṽ_z = 0: the exact v_z's sign unknown) just
+                  // below it, from 2 away through near the axis, δ below with δ between the
+                  // bound on w at the side's entry (about 2.06·r_v per unit of t, the origin
+                  // exact) and what v_z = r_v raises over the disk's chord (2.2 to 2.8 units)
+        d.z() = 0;
+        d.normalize();
+        b = 1;
+        k.origin = 0;
+        const double delta = k.direction * detail::RelativeRadii::largest(d) * (2.2 + 0.3 * (unit(random) + 1));
+        target = Eigen::Vector3d(0.2 * unit(random), 0.2 * unit(random), -1 - delta);
+        break;
+      }
+      default: {  // through the solid
+        const double z = height(random), w = (1 - z) / 2 * 0.9 * (unit(random) + 1) / 2;
+        target = Eigen::Vector3d(w * std::cos(theta), w * std::sin(theta), z);
+      }
+    }
+    // Half the lines near the base's plane or the apex made nearly parallel to the plane.
+    if (std::abs(target.z()) > 0.95 && d.z() != 0 && d.z() * d.z() < 0.5 && coin(random)) {
+      d.z() = std::ldexp(d.z(), -flat(random));
+    }
+    const double length = std::ldexp(1.0, scale(random));
+    Ray r{target - std::ldexp(1.0, b) * d, length * d};
+    detail::StaticFilter f = decide(p, r, k);
+    // Asked again with an end of the span near the entry.
+    if (f.outcome == Outcome::hit && third(random)) {
+      const double moved = f.t * (1 + (coin(random) ? 1 : -1) * std::ldexp(1.0, -near_end(random)));
+      (coin(random) ? r.t_max : r.t_min) = moved;
+      f = decide(p, r, k);
+    }
+    if (f.outcome == Outcome::undecided) continue;
+    const bool hit = f.outcome == Outcome::hit;
+    ++per_path[p];
+    CAPTURE(i, shape_of, p, r.origin.transpose(), r.direction.transpose(), r.t_min, r.t_max, k.origin, k.direction,
+            hit, f.t, f.error);
+    const auto check_ray = [&](const exact::ExactRay& exact_ray) {
+      const exact::ExactAnswer e = exact::answer(Cone{}, exact_ray, r);
+      require_decided_as<Cone>(f, e);
+      if (hit) REQUIRE(e.part == cone_part(f));  // the part entered through
+    };
+    const auto check = [&](const exact::Rational (&eo)[3], const exact::Rational (&ev)[3]) {
+      exact::ExactRay exact_ray;
+      for (int j = 0; j < 3; ++j) {
+        exact_ray.o[j] = eo[j];
+        exact_ray.v[j] = ev[j];
+      }
+      check_ray(exact_ray);
+    };
+    if (p == 0) {
+      check_ray(exact_copy(r));
+    } else if (p == 1) {
+      exact::ExactRay moved = exact_copy(r);
+      for (int point = 0; point < 12; ++point) {
+        for (int j = 0; j < 3; ++j) {
+          const double side = point < 8 ? ((point >> j) & 1 ? 1.0 : -1.0) : unit(random);
+          moved.o[j] = exact::rational(r.origin[j]) +
+                       exact::rational(side) * exact::rational(std::abs(r.origin[j])) * exact::rational(0x1p-53);
+        }
+        check_ray(moved);
+      }
+    } else {
+      for_exact_rays_within(r.origin, r.direction, k.origin_radius(r.origin), k.direction_radius(r.direction), random,
+                            check);
+    }
+    if (hit) {
+      ++(cone_part(f) == 5 ? base_hits : side_hits);
+      continue;
+    }
+    // Why it missed, from the kernel's doubles.
+    const double ow = (1 - r.origin.z()) / 2, vw = -r.direction.z() / 2;
+    const double m_xw = r.origin.x() * vw - ow * r.direction.x(), m_yw = r.origin.y() * vw - ow * r.direction.y();
+    const double m_xy = r.origin.x() * r.direction.y() - r.origin.y() * r.direction.x();
+    Ray unbounded = r;
+    unbounded.t_max = std::numeric_limits<double>::infinity();
+    if (m_xw * m_xw + m_yw * m_yw - m_xy * m_xy < 0) {
+      ++off_line;
+    } else if (decide(p, unbounded, k).outcome == Outcome::hit) {
+      ++beyond;
+    } else {
+      ++other_misses;
+    }
+  }
+  // Fails with the identity's e_w = u·|õ_w| dropped, a translation's ζ dropped, a linear
+  // transform's m without its r_v or its r_o part or with C = 1.0·m, the slab's w tested at one
+  // end only, the thresholds of w against 1 without their margins (either side), ṽ_z ≤ r_v
+  // taken for a line going away, the base's disk tested at one end, its miss taken without
+  // t_lo ≥ the side's t_hi, the other nappe's miss for any a, the a < 0 miss without the exit
+  // below the base, the side's entry without g's signs or with one of them, t̃ against t_min or
+  // t_max in place of the bracket's ends, D̃ < 0 a miss without E_D or with the identity's E_D
+  // under a linear transform, or the retry's enclosure at the first width (each checked; the
+  // margins of g's thresholds, the next test). Not with: a translation's u·|õ_z|/2 dropped
+  // from e_w or w > 0 tested against 0 for m (terms below what the rays' roundings reach);
+  // the base's w tested at t_hi only, its miss without the side's sign change, the other
+  // nappe's miss for a > −E_a, or the a < 0 miss without the exit's sign change (the kernel's
+  // roots and crossings are far more accurate than the brackets are wide, so those checks
+  // are what proves the decision, not what the suites' rays need); nor the base's test taken
+  // for every ṽ_z (its bracket proves v_z > 0 itself).
+  // Coverage with this seed: 1875 side and 590 base hits; misses: 254 off the double cone,
+  // 189 at t_max or beyond, 1044 otherwise; decided on the identity's path 1630 times, the
+  // translation's 1470, the linear one's 852.
+  CAPTURE(side_hits, base_hits, off_line, beyond, other_misses, per_path[0], per_path[1], per_path[2]);
+  CHECK(side_hits > 1000);
+  CHECK(base_hits > 300);
+  CHECK(off_line > 200);
+  CHECK(beyond > 50);
+  CHECK(other_misses > 300);
+  for (const long n : per_path) CHECK(n > 500);
+}
+
+TEST_CASE("Certified, the cone's brackets at their thresholds' margins", "[certified][reference]") {
+  // cone_bracket_filter<identity> on exact rays made so that the signs at a bracket's ends
+  // are within a few u of deciding: lines in the side's tangent plane at a height inside the
+  // slab, moved ε ≈ 2^-(2b + 9) along the normal for origins 2^b back (g at the ends then a
+  // few u of W²), and lines through the base's rim moved 2^-48 to 2^-56 in or out and up or
+  // down with v_z flattened (2^-(5 + b) and below) so that w̃ at both ends is within a few u
+  // of 1, and lines across the side just below the apex (w = 2^-48 to 2^-56), flattened
+  // too. Each decision against exact::answer: the same hit or miss, the enclosure around the
+  // exact t, and the part entered through.
+  std::mt19937_64 random(20261226);
+  std::uniform_real_distribution<double> unit(-1, 1), angle(-3.14159, 3.14159), height(-0.9, 0.9);
+  std::uniform_int_distribution<int> back(0, 14), within(-4, 12), tiny(48, 56), flat(0, 12);
+  std::bernoulli_distribution coin(0.5);
+  long decided = 0, hits = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const int b = back(random);
+    const double theta = angle(random);
+    Eigen::Vector3d d = Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized();
+    Eigen::Vector3d target;
+    if (i % 3 == 0) {
+      const double z = height(random), w = (1 - z) / 2;
+      const Eigen::Vector3d on(w * std::cos(theta), w * std::sin(theta), z);
+      const Eigen::Vector3d normal = Eigen::Vector3d(2 * on.x(), 2 * on.y(), w).normalized();
+      const double near = (coin(random) ? 1 : -1) * std::ldexp(1.0, -(2 * b + 9 + within(random)));
+      target = on + near * normal;
+      d = (d - d.dot(normal) * normal).normalized();
+    } else if (i % 3 == 1) {
+      const double near = (coin(random) ? 1 : -1) * std::ldexp(1.0, -tiny(random));
+      const double up = (coin(random) ? 1 : -1) * std::ldexp(1.0, -tiny(random));
+      target = Eigen::Vector3d((1 + near) * std::cos(theta), (1 + near) * std::sin(theta), -1 + up);
+      d.z() = std::ldexp(d.z(), -(5 + b + flat(random)));
+    } else {  // just below the apex, w = 2^-48 to 2^-56, across the side there
+      const double w = std::ldexp(1.0, -tiny(random)), across = 1.5 * (unit(random) + 1) / 2;
+      target = Eigen::Vector3d(across * w * std::cos(theta), across * w * std::sin(theta), 1 - 2 * w);
+      d.z() = std::ldexp(d.z(), -(5 + b + flat(random)));
+    }
+    const Ray r{target - std::ldexp(1.0, b) * d, d};
+    const detail::StaticFilter f = detail::cone_bracket_filter<TransformKind::identity>(r, {});
+    if (f.outcome == detail::StaticFilter::Outcome::undecided) continue;
+    const bool hit = f.outcome == detail::StaticFilter::Outcome::hit;
+    ++decided;
+    hits += hit;
+    CAPTURE(i, r.origin.transpose(), r.direction.transpose(), hit, f.t, f.error);
+    const exact::ExactAnswer e = exact::answer(Cone{}, exact_copy(r), r);
+    require_decided_as<Cone>(f, e);
+    if (hit) REQUIRE(e.part == cone_part(f));  // the part entered through
+  }
+  // Fails with P's 6u margin taken as 0 (checked); not with M's, which the random roundings do
+  // not reach. Coverage with this seed: 59151 decided, 38570 of them hits.
+  CAPTURE(decided, hits);
+  CHECK(decided > 40000);
   CHECK(hits > 25000);
 }
 

@@ -220,13 +220,14 @@ template <class Shape>
 using FaceNormals =
     std::conditional_t<k_axial_face<Shape>, Eigen::Vector3d,
                        std::conditional_t<std::is_same_v<Shape, Box>, std::array<Eigen::Vector3d, 3>, NoFaceNormal>>;
-/// The sphere's static-filter constants (detail::SphereFilterConstants) and the cylinder's
-/// relative radii (detail::RelativeRadii); nothing for other shapes.
+/// The sphere's static-filter constants (detail::SphereFilterConstants) and the cylinder's and
+/// the cone's relative radii (detail::RelativeRadii); nothing for other shapes.
 struct NoFilterConstants {};
 template <class Shape>
 using FilterConstants = std::conditional_t<
     std::is_same_v<Shape, Sphere>, detail::SphereFilterConstants,
-    std::conditional_t<std::is_same_v<Shape, Cylinder>, detail::RelativeRadii, NoFilterConstants>>;
+    std::conditional_t<std::is_same_v<Shape, Cylinder> || std::is_same_v<Shape, Cone>, detail::RelativeRadii,
+                       NoFilterConstants>>;
 template <class Shape>
 struct CertifiedInstance {
   Instance<Shape> instance;
@@ -266,10 +267,10 @@ inline SphereFilterConstants sphere_relative_constants(const Transform& m, const
   return r ? sphere_filter_constants(r->rho_o, r->sigma_o, r->rho_v) : sphere_undecided_constants();
 }
 
-/// The cylinder's radius constants: none for the identity and a translation (their bounds are
+/// The cylinder's and the cone's radius constants: none for the identity and a translation (their bounds are
 /// folded into the filter's rounding terms), the relative form's for the others, radii of ∞
 /// (never deciding) where it cannot be formed.
-inline RelativeRadii cylinder_constants(const Transform& m, const ObjectRayBound& bound) {
+inline RelativeRadii relative_constants(const Transform& m, const ObjectRayBound& bound) {
   if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) return {};
   const RelativeRadii undecided = relative_radius_constants(0, 0, 0);
   if (!bound.valid) return undecided;  // the query goes to the fallback anyway
@@ -305,8 +306,8 @@ CertifiedInstance<Shape> certify(const Instance<Shape>& instance) {
   } else if constexpr (std::is_same_v<Shape, Sphere>) {
     prepared.filter = detail::sphere_constants(m, prepared.bound);
   }
-  if constexpr (std::is_same_v<Shape, Cylinder>) {
-    prepared.filter = detail::cylinder_constants(m, prepared.bound);
+  if constexpr (std::is_same_v<Shape, Cylinder> || std::is_same_v<Shape, Cone>) {
+    prepared.filter = detail::relative_constants(m, prepared.bound);
   }
   return prepared;
 }
@@ -400,7 +401,7 @@ RAYFORM_INLINE CertifiedAnswer cylinder_filter_answer(const CertifiedInstance<Cy
 /// compiled its query differently, not traced further), so the cone keeps the plain call
 /// (docs/performance.md).
 template <class Shape>
-inline constexpr bool k_cold_ball_fallback = !std::is_same_v<Shape, Cone>;
+inline constexpr bool k_cold_ball_fallback = true;
 /// For the cylinder, the entry filter first (cylinder_entry_filter: the rays its span filter
 /// leaves undecided, near a rim, from afar or grazing, many of which it decides), then the
 /// balls. Here, behind the cold call, the query's own code is what it was without it: called
@@ -417,6 +418,23 @@ template <class Shape>
           cylinder_entry_filter(object_ray, m.kind() == TransformKind::translation, prepared.filter);
       if (f.outcome == StaticFilter::Outcome::miss) return {};
       if (f.outcome == StaticFilter::Outcome::hit) return cylinder_filter_answer(prepared, ray, f);
+    }
+  } else if constexpr (std::is_same_v<Shape, Cone>) {
+    const Transform& m = prepared.instance.world_from_object;
+    if (prepared.bound.valid) {
+      const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
+      const bool translated = m.kind() == TransformKind::translation;
+      const ObjectRayRadii radii = translated ? ObjectRayRadii{} : detail::radii(ray, prepared.bound);
+      const StaticFilter f = cone_static_filter(object_ray, radii.origin, radii.direction, translated);
+      if (f.outcome == StaticFilter::Outcome::miss) return {};
+      if (f.outcome == StaticFilter::Outcome::hit) {
+        CertifiedAnswer answer;
+        const Enclosure enclosed = filter_enclosure<Cone>(f);
+        answer.t_lo = enclosed.lo;
+        answer.t_hi = enclosed.hi;
+        answer.hit = Hit{f.t, at(ray, f.t), normal_to_world(m, f.normal), f.point};
+        return answer;
+      }
     }
   }
   return certified_by_balls(prepared, ray);
@@ -686,9 +704,16 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
       // Under a translation no radii, as the cylinder's: the filter's bounds for a translated
       // origin (static_filter.hpp). Until 2026-12-24 the box's radius u·‖õ‖∞, whose input
       // parts cost the translation row 0.9–1.4 ns in rayform bench.
+      // The brackets first (cone_bracket_filter), with the instance's relative radii under a
+      // linear transform; the static filter where they cannot decide.
       const bool translated = m.kind() == TransformKind::translation;
-      const detail::ObjectRayRadii radii = translated ? detail::ObjectRayRadii{} : detail::radii(ray, prepared.bound);
-      f = detail::cone_static_filter(object_ray, radii.origin, radii.direction, translated);
+      if (m.kind() == TransformKind::identity) {
+        f = detail::cone_bracket_filter<TransformKind::identity>(object_ray, prepared.filter);
+      } else if (translated) {
+        f = detail::cone_bracket_filter<TransformKind::translation>(object_ray, prepared.filter);
+      } else {
+        f = detail::cone_bracket_filter<TransformKind::affine>(object_ray, prepared.filter);
+      }
     } else {
       const detail::ObjectRayRadii radii = detail::radii(ray, prepared.bound);
       f = detail::static_filter(prepared.instance.shape, object_ray, radii.origin, radii.direction);

@@ -1186,6 +1186,38 @@ RAYFORM_INLINE double translated_origin_radius(const Ray& object_ray) {
   return k_filter_safety * k_filter_u * object_ray.origin.cwiseAbs().maxCoeff();
 }
 
+/// The bounds E_a, E_b, E_c, E_D of the cone's ã, b̃, c̃ and D̃ (cone_static_filter has their
+/// derivation) for origin and direction radii r_o, r_v, or a translation's (`translated`, with
+/// r_o = r_v = 0); cone_static_filter's and the cone's brackets'.
+struct ConeBounds {
+  double a, b, c, d;
+};
+RAYFORM_INLINE ConeBounds cone_bounds(const Ray& r, double ro, double rv, bool translated) {
+  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  const Eigen::Vector3d& o = r.origin;
+  const Eigen::Vector3d& v = r.direction;
+  const double ow = (1 - o.z()) / 2, vw = -v.z() / 2;
+  // −ṽ_z/2 is exact unless it underflows. (Not rv + tiny always: a subnormal r_v would make
+  // every product with it subnormal, which this CPU runs about 30 ns slower per query.)
+  const double rv3 = v.z() == 0 || std::abs(v.z()) >= 0x1p-1021 ? rv : rv + 0x1p-1074;
+  const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(vw);
+  const double n_xyw = std::abs(o.x()) + std::abs(o.y()) + std::abs(ow);
+  if (ro == 0 && rv3 == 0) {  // folded (cone_static_filter)
+    const double n_o = translated ? n_xyw + std::abs(o.z()) / 2 : n_xyw, n_ov = n_o * n_v;
+    return {safety * (4 * u * n_v * n_v + tiny), safety * (5 * u * n_ov + tiny), safety * (6 * u * n_o * n_o + tiny),
+            safety * (26 * u * n_ov * n_ov + tiny)};
+  }
+  // (A translation's ray here has a subnormal ṽ_z, whose half may round: the box's radius.)
+  if (translated) ro = translated_origin_radius(r);
+  const double n_o = n_xyw, n_ov = n_o * n_v;
+  const double ro3 = std::max(ro, safety * (ro / 2 + u * std::abs(ow) + tiny));
+  const double d_o = 2 * ro3, d_v = 2 * rv3;
+  const double dw = d_o * n_v + n_o * d_v + d_o * d_v;  // each minor's, and b̃'s, input part
+  return {safety * ((2 * n_v + d_v) * d_v + 4 * u * n_v * n_v + tiny), safety * (dw + 4 * u * n_ov + tiny),
+          safety * ((2 * n_o + d_o) * d_o + 4 * u * n_o * n_o + tiny),
+          safety * (3 * (2 * n_ov + dw) * dw + 24 * u * n_ov * n_ov + tiny)};
+}
+
 /// The cone's static filter: the solid x² + y² ≤ w² (w = (1 − z)/2) cut by the slab
 /// (span_filter): inside the slab w ∈ [0, 1], where that is the cone's nappe, and the plane
 /// z = 1 touches the solid only at the apex, so it is not a surface.
@@ -1228,7 +1260,7 @@ RAYFORM_INLINE double translated_origin_radius(const Ray& object_ray) {
 ///   nearly parallel to a generator, or tangency) is undecided.
 RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double rv, bool translated = false) {
   using Outcome = StaticFilter::Outcome;
-  constexpr double u = k_filter_u, tiny = k_filter_tiny, safety = k_filter_safety;
+  constexpr double u = k_filter_u;
   StaticFilter out;
   const Eigen::Vector3d& o = r.origin;
   const Eigen::Vector3d& v = r.direction;
@@ -1237,30 +1269,8 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
   const double m_yw = o.y() * vw - ow * v.y();
   const double m_xy = o.x() * v.y() - o.y() * v.x();
   const double discriminant = m_xw * m_xw + m_yw * m_yw - m_xy * m_xy;
-  // −ṽ_z/2 is exact unless it underflows. (Not rv + tiny always: a subnormal r_v would make
-  // every product with it subnormal, which this CPU runs about 30 ns slower per query.)
-  const double rv3 = v.z() == 0 || std::abs(v.z()) >= 0x1p-1021 ? rv : rv + 0x1p-1074;
-  const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(vw);
-  const double n_xyw = std::abs(o.x()) + std::abs(o.y()) + std::abs(ow);
-  double e_a = 0, e_b = 0, e_c = 0, e_d = 0;
-  if (ro == 0 && rv3 == 0) {  // folded (above)
-    const double n_o = translated ? n_xyw + std::abs(o.z()) / 2 : n_xyw, n_ov = n_o * n_v;
-    e_a = safety * (4 * u * n_v * n_v + tiny);
-    e_b = safety * (5 * u * n_ov + tiny);
-    e_c = safety * (6 * u * n_o * n_o + tiny);
-    e_d = safety * (26 * u * n_ov * n_ov + tiny);
-  } else {
-    // (A translation's ray here has a subnormal ṽ_z, whose half may round: the box's radius.)
-    if (translated) ro = translated_origin_radius(r);
-    const double n_o = n_xyw, n_ov = n_o * n_v;
-    const double ro3 = std::max(ro, safety * (ro / 2 + u * std::abs(ow) + tiny));
-    const double d_o = 2 * ro3, d_v = 2 * rv3;
-    const double dw = d_o * n_v + n_o * d_v + d_o * d_v;  // each minor's, and b̃'s, input part
-    e_a = safety * ((2 * n_v + d_v) * d_v + 4 * u * n_v * n_v + tiny);
-    e_b = safety * (dw + 4 * u * n_ov + tiny);
-    e_c = safety * ((2 * n_o + d_o) * d_o + 4 * u * n_o * n_o + tiny);
-    e_d = safety * (3 * (2 * n_ov + dw) * dw + 24 * u * n_ov * n_ov + tiny);
-  }
+  const ConeBounds bounds = cone_bounds(r, ro, rv, translated);
+  const double e_a = bounds.a, e_b = bounds.b, e_c = bounds.c, e_d = bounds.d;
   // The kernel's own sign of D̃ first, as the cylinder's (a benign miss may cross the
   // infinite double cone or not): every certified row 0.6–1.0 ns faster in rayform bench,
   // but the fast ones moved by 0.4–0.5 ns in the same runs, so certified/fast within noise.
@@ -1304,6 +1314,176 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
     }
   }
   return span_filter(r, side_in, side_out, slab, false, side_normal);
+}
+
+/// The cone's first filter in the certified query, by brackets: cylinder_bracket_filter's
+/// argument for g(t) = x*(t)² + y*(t)² − w*(t)², w = (1 − z)/2, on the exact line (the
+/// derivation: docs/accuracy.md, "the cone's brackets"). t̃ = q̃ < 0 ? q̃/ã : c̃/q̃ is the kernel's
+/// root (−b − √D)/a, where g falls through 0 whatever a's sign (the smaller root for a > 0, the
+/// larger for a < 0); t̃' = q̃ < 0 ? c̃/q̃ : q̃/ã is where it rises. Each is bracketed by t_lo =
+/// fl(t̃ − R), t_hi = fl(t̃ + R), R = ρ·|t̃| with the cylinder's ρ (2⁸ρ for the side where ρ
+/// leaves its signs undecided, and for t̃'). The facts:
+/// - g(t_lo) > 0 > g(t_hi) puts one root t* of g in (t_lo, t_hi); with w*(t*) > 0 the line is
+///   outside the solid before it: for a ≥ 0, g > 0 there; for a < 0 the earlier piece of the
+///   double cone, (−∞, t₁*], is in the nappe w < 0 (w has its one zero in [t₁*, t₂*], where
+///   g = x² + y² ≥ 0, and not at a root, which would be the apex and make g = a·(t − t_w)² of
+///   one sign). So too w* > 0 on all of g ≤ 0 after t*.
+/// - w* ∈ (0, 1) at both ends (the slab): t* is on the side, and the entry.
+/// - The base, for a line that rises: its crossing t̃_h = plane_crossing with w* > 1 at its
+///   t_lo and w* < 1 at its t_hi (which proves v*_z > 0 and puts t_h* inside) and x*² + y*² < 1
+///   at both ends (convex in t: below 1 on the whole bracket) is the entry, the line below the
+///   base before it. g > 0 at its t_lo ≥ the side's t_hi puts t_h* past t₂*, t* being below
+///   the base: a miss.
+/// - w* > 1 at both of the side's ends (below the base) with ṽ_z ≤ −r_v: a miss (z stays
+///   below). w* < 0 at both (the other nappe): for a > 0 (ã > E_a) all of g ≤ 0, [t₁*, t₂*],
+///   has w < 0, a miss; for a < 0 and v_z > 0 (ã < −E_a, ṽ_z > r_v) t* is t₂*, the solid's
+///   nappe holds (−∞, t₁*] (w falls), and g rising through 0 at t̃' with w* > 1 at both of its
+///   ends puts that piece below the base: a miss.
+/// - D̃ < −E_D (cone_bounds, with the radii r_o and r_v) is cone_static_filter's miss.
+///   Everything else (tangency, the apex, a ray from inside, an entry at t_min, ṽ_z below
+///   2^-1021 under the identity or a translation, whose half may round) is undecided:
+///   cone_static_filter, the caller's.
+/// - Signs from doubles at a double t: x̃ = fl(õ_x + t·ṽ_x), ỹ and w̃ = fl(õ_w + t·ṽ_w) (õ_w =
+///   fl(1 − õ_z)/2 and ṽ_w = −ṽ_z/2, the kernel's) are within u·|x̃| + e_x, and so on, of the
+///   exact line's: e_x, e_y as the cylinder's (0, u·|õ_i|, or E = r_o + |t|·r_v), e_w = u·|õ_w|
+///   for the identity, u·|õ_w| + u·|õ_z|/2 for a translation, at most u·|õ_w| + E for a linear
+///   transform (whose ṽ_w is within r_v/2 + 2^-1075 ≤ r_v). Rounding is monotone: w̃ > m ⇒
+///   w* > m − e_w, so with m ≥ e_w the thresholds are w̃ > m (w* > 0), w̃ < −m (w* < 0),
+///   w̃ < fl(1 − 4u − m) (w* < 1) and w̃ > fl(1 + 4u + m) (w* > 1). With W = |w̃| (within u·W +
+///   e_w of |w*|), ζ ≥ the 2-norm of e's x, y parts and C ≥ 1.02·(e_w + ζ) + 2^-510: S̃ =
+///   fl(x̃² + ỹ²) > fl(P²), P = fl(W·(1 + 6u) + C), ⇒ |p*_xy| > |w*|, and S̃ < fl(M²), M =
+///   max(fl(W·(1 − 6u) − C), 0), ⇒ |p*_xy| < |w*| (2^-510 keeps P² normal and covers the
+///   subnormal terms); W = 1 exactly for the base's disk.
+template <TransformKind Kind>
+RAYFORM_INLINE StaticFilter cone_bracket_filter(const Ray& r, const RelativeRadii& k) {
+  constexpr bool translated = Kind == TransformKind::translation;
+  constexpr bool linear = Kind != TransformKind::identity && !translated;
+  using Outcome = StaticFilter::Outcome;
+  constexpr double u = k_filter_u;
+  const Eigen::Vector3d& o = r.origin;
+  const Eigen::Vector3d& v = r.direction;
+  StaticFilter out;
+  const double r_o = linear ? k.origin_radius(o) : 0.0, r_v = linear ? k.direction_radius(v) : 0.0;
+  // The kernel's quadratic (Cone::intersect).
+  const double ow = (1 - o.z()) / 2, vw = -v.z() / 2;
+  const double m_xw = o.x() * vw - ow * v.x();
+  const double m_yw = o.y() * vw - ow * v.y();
+  const double m_xy = o.x() * v.y() - o.y() * v.x();
+  const double discriminant = m_xw * m_xw + m_yw * m_yw - m_xy * m_xy;
+  if (discriminant < 0) {
+    if (discriminant < -cone_bounds(r, r_o, r_v, translated).d) out.outcome = Outcome::miss;
+    return out;
+  }
+  if (!linear && v.z() != 0 && std::abs(v.z()) < 0x1p-1021) return out;  // ṽ_w may round
+  const double a = v.x() * v.x() + v.y() * v.y() - vw * vw;
+  const double b = o.x() * v.x() + o.y() * v.y() - ow * vw;
+  const double c = o.x() * o.x() + o.y() * o.y() - ow * ow;
+  const double q = -(b + std::copysign(std::sqrt(discriminant), b));  // quadratic_roots' q̃
+  // The ray's parts of the thresholds (above): m ≥ e_w and the offset C, once for the
+  // identity and a translation; for a linear transform m = fl(fma(|t̃| + R, 1.03·r_v,
+  // 1.03·(r_o + u·|õ_w|))) at each bracket's t̃, which with 3% to spare for its roundings is
+  // at least e_w + E, and C = fl(2.45·m + 2^-510) ≥ 1.02·(e_w + E + √2·E) + 2^-510.
+  const double u_w = u * std::abs(ow);
+  const double m_ray = translated ? 1.02 * (u_w + 0.5 * u * std::abs(o.z())) : 1.02 * u_w;
+  const double c_ray = translated ? m_ray + (1.02 * 1.01 * u) * (std::abs(o.x()) + std::abs(o.y())) + 0x1p-510
+                                  : m_ray + 0x1p-510;
+  const double m_o = linear ? 1.03 * (r_o + u_w) : 0.0, m_v = 1.03 * r_v;
+  const double relative = linear ? 0x1p-42 + 16 * (k.origin + k.direction) : 0x1p-48;
+  struct Ends {
+    double radius, lo, hi, s_lo, s_hi, w_lo, w_hi, offset, m, inside, outside;
+  };
+  const auto ends = [&](double at_t, double width) RAYFORM_INLINE_LAMBDA {
+    const double magnitude = std::abs(at_t), radius = width * magnitude;
+    Ends e{radius, at_t - radius, at_t + radius, 0, 0, 0, 0, c_ray, m_ray, 0, 0};
+    if constexpr (linear) {
+      e.m = std::fma(magnitude + radius, m_v, m_o);
+      e.offset = std::fma(e.m, 2.45, 0x1p-510);
+    }
+    e.inside = (1 - 4 * u) - e.m;
+    e.outside = (1 + 4 * u) + e.m;
+    const auto point = [&](double s, double& w) RAYFORM_INLINE_LAMBDA {
+      const double x = std::fma(s, v.x(), o.x()), y = std::fma(s, v.y(), o.y());
+      w = std::fma(s, vw, ow);
+      return std::fma(x, x, y * y);
+    };
+    e.s_lo = point(e.lo, e.w_lo);
+    e.s_hi = point(e.hi, e.w_hi);
+    return e;
+  };
+  // g* > 0 (off the double cone) and g* < 0 (inside it) at one end.
+  const auto off_cone = [](double s, double w, double c_w) RAYFORM_INLINE_LAMBDA {
+    const double p = std::fma(std::abs(w), 1 + 6 * u, c_w);
+    return s > p * p;
+  };
+  const auto in_cone = [](double s, double w, double c_w) RAYFORM_INLINE_LAMBDA {
+    const double m = std::max(std::fma(std::abs(w), 1 - 6 * u, -c_w), 0.0);
+    return s < m * m;
+  };
+  const auto in_slab = [](const Ends& e) RAYFORM_INLINE_LAMBDA {
+    return e.w_lo > e.m && e.w_hi > e.m && e.w_lo < e.inside && e.w_hi < e.inside;
+  };
+  const auto below = [](const Ends& e) RAYFORM_INLINE_LAMBDA { return e.w_lo > e.outside && e.w_hi > e.outside; };
+  // The base's crossing for a line proven to rise by its bracket: below the base at t_lo,
+  // inside the slab at t_hi.
+  const auto base = [](const Ends& e) RAYFORM_INLINE_LAMBDA { return e.w_lo > e.outside && e.w_hi < e.inside; };
+  // An entry bracketed by [lo, hi]: the hit inside (t_min, t_max), a miss at t_max or beyond.
+  const auto enter = [&](double at_t, const Ends& e, const Eigen::Vector3d& p, const Eigen::Vector3d& normal)
+                         RAYFORM_INLINE_LAMBDA {
+    if (e.lo > r.t_min && e.hi < r.t_max) {
+      out.outcome = Outcome::hit;
+      out.t = at_t;
+      out.error = e.radius;  // the enclosure [fl(t̃ − R), fl(t̃ + R)] = [lo, hi] (filter_enclosure)
+      out.point = p;
+      out.normal = normal;
+    } else if (e.lo >= r.t_max) {
+      out.outcome = Outcome::miss;
+    }
+  };
+  const double t = q < 0 ? q / a : c / q;
+  Ends side = ends(t, relative);
+  bool falls = off_cone(side.s_lo, side.w_lo, side.offset) && in_cone(side.s_hi, side.w_hi, side.offset);
+  if (!falls) {
+    side = ends(t, relative * 0x1p8);
+    falls = off_cone(side.s_lo, side.w_lo, side.offset) && in_cone(side.s_hi, side.w_hi, side.offset);
+  }
+  if (falls && in_slab(side)) {
+    const Eigen::Vector3d p = at(r, t);
+    enter(t, side, p, Cone::side_normal(p));
+    return out;
+  }
+  if (v.z() > 0) {  // through the base, if its crossing is in the disk (base() proves v*_z > 0)
+    const double t_h = plane_crossing(r, -1.0);
+    const Ends cap = ends(t_h, relative);
+    if (base(cap)) {
+      if (in_cone(cap.s_lo, 1.0, cap.offset) && in_cone(cap.s_hi, 1.0, cap.offset)) {
+        enter(t_h, cap, point_on_plane(r, t_h, -1.0), Eigen::Vector3d(0, 0, -1));
+        return out;
+      }
+      // Off the cone at the base's t_lo ≥ the side's t_hi: t* < t_h*, so the entry is below
+      // the base (w* > 1 there, the line rising), and g > 0 at t_lo puts t_h* past t₂*.
+      if (falls && off_cone(cap.s_lo, cap.w_lo, cap.offset) && cap.lo >= side.hi) {
+        out.outcome = Outcome::miss;
+        return out;
+      }
+    }
+  }
+  if (!falls) return out;
+  if (below(side)) {
+    if (v.z() <= -r_v) out.outcome = Outcome::miss;  // the exact v_z ≤ 0: z stays below
+  } else if (side.w_lo < -side.m && side.w_hi < -side.m) {  // the other nappe
+    const double e_a = cone_bounds(r, r_o, r_v, translated).a;
+    if (a > e_a) {
+      out.outcome = Outcome::miss;
+    } else if (a < -e_a && v.z() > r_v) {
+      // The solid's nappe's piece (−∞, t₁*] ends below the base: a miss.
+      const double t_rise = q < 0 ? c / q : q / a;
+      const Ends exit = ends(t_rise, relative * 0x1p8);
+      if (in_cone(exit.s_lo, exit.w_lo, exit.offset) && off_cone(exit.s_hi, exit.w_hi, exit.offset) && below(exit)) {
+        out.outcome = Outcome::miss;
+      }
+    }
+  }
+  return out;
 }
 
 /// The mesh's static filter, on the fast kernel's own arithmetic (Mesh::nearest_face: the
