@@ -390,21 +390,22 @@ RAYFORM_INLINE CertifiedAnswer cylinder_filter_answer(const CertifiedInstance<Cy
   return answer;
 }
 
-/// certified_by_balls behind a call GCC is told is cold, for every shape but the cone. A cold
-/// callee makes GCC treat the static filter's undecided branch as unlikely in the inlined
-/// query, and lay out and allocate the query around that. Measured on 2026-12-20 in three
-/// `rayform bench --primitive P --seconds 1` runs per build, alternating with the build
-/// without it (certified/fast in each run): the cylinder's rigid query 2.06–2.41 → 1.77–1.83,
-/// its affine one 2.03–2.34 → 1.73–1.76, the sphere's rigid one 1.64–1.87 → 1.59–1.60, the
-/// other rows within their runs' spread. Through the cold call the cone's rigid and affine
-/// queries took 55–60 ns against 40–43 through the plain one (three interleaved runs; GCC 12
-/// compiled its query differently, not traced further), so the cone keeps the plain call
-/// (docs/performance.md).
-template <class Shape>
-inline constexpr bool k_cold_ball_fallback = true;
+/// certified_by_balls behind a call GCC is told is cold, for every shape. A cold callee makes
+/// GCC treat the static filter's undecided branch as unlikely in the inlined query, and lay
+/// out and allocate the query around that. Measured on 2026-12-20 in three `rayform bench
+/// --primitive P --seconds 1` runs per build, alternating with the build without it
+/// (certified/fast in each run): the cylinder's rigid query 2.06–2.41 → 1.77–1.83, its affine
+/// one 2.03–2.34 → 1.73–1.76, the sphere's rigid one 1.64–1.87 → 1.59–1.60, the other rows
+/// within their runs' spread. The cone kept the plain call until its brackets (its queries
+/// were 55–60 ns through the cold call, against 40–43): with them as its first stage and its
+/// static filter moved behind the cold call, its identity row went from 1.63 to 1.40 and its
+/// translation row from 1.68 to 1.48 (`--primitive cone`, three rounds interleaved with the
+/// brackets before the static filter inline; docs/performance.md).
 /// For the cylinder, the entry filter first (cylinder_entry_filter: the rays its span filter
 /// leaves undecided, near a rim, from afar or grazing, many of which it decides), then the
-/// balls. Here, behind the cold call, the query's own code is what it was without it: called
+/// balls; for the cone, its static filter (the entry filter, then the span filter) on the
+/// bound's radii, then the balls. Here, behind the cold call, the query's own code is what it
+/// was without it: called
 /// from the query on an undecided filter, the same code made the benign rows 0.04–0.06×
 /// slower in a scratch loop (GCC's allocation around a call site the benign rays never take).
 template <class Shape>
@@ -752,11 +753,7 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
       return answer;
     }
   }
-  if constexpr (detail::k_cold_ball_fallback<Shape>) {
-    return detail::certified_by_balls_cold(prepared, ray);
-  } else {
-    return detail::certified_by_balls(prepared, ray);
-  }
+  return detail::certified_by_balls_cold(prepared, ray);
 }
 
 /// Certified mode for a one-off query: prepares the instance (about as costly as the query
