@@ -161,6 +161,50 @@ void require_decided_as(const detail::StaticFilter& f, const exact::ExactAnswer&
 /// or the cap of the normal's z (6 top, 5 bottom; certified_exact.hpp's face_part).
 int cylinder_part(const detail::StaticFilter& f) { return f.normal.z() == 0 ? 0 : f.normal.z() > 0 ? 6 : 5; }
 
+/// The exact reference's part number for a cone hit the brackets decide: the side (0) or the
+/// base (5, certified_exact.hpp's face_part(2, −1)); they never decide the apex.
+int cone_part(const detail::StaticFilter& f) { return f.normal == Eigen::Vector3d(0, 0, -1) ? 5 : 0; }
+
+/// Requires a bracket filter's decision f (a hit or a miss) on r to be the exact answer, with
+/// the part `part(f)` for a hit, for every exact ray its path stands for: path 0 (the identity)
+/// r itself; path 1 (a translation) every origin within u·|õ_i| of õ in each component, at the
+/// eight corners of that box and four points drawn inside it, the direction exact; path 2 (a
+/// linear transform) every ray within the radii k gives r (for_exact_rays_within).
+template <class Shape, class Part>
+void require_bracket_decision(const Shape& shape, int path, const Ray& r, const detail::RelativeRadii& k,
+                              const detail::StaticFilter& f, std::mt19937_64& random, const Part& part) {
+  std::uniform_real_distribution<double> unit(-1, 1);
+  const auto check_ray = [&](const exact::ExactRay& exact_ray) {
+    const exact::ExactAnswer e = exact::answer(shape, exact_ray, r);
+    require_decided_as<Shape>(f, e);
+    if (f.outcome == detail::StaticFilter::Outcome::hit) REQUIRE(e.part == part(f));  // the part entered through
+  };
+  if (path == 0) {
+    check_ray(exact_copy(r));
+  } else if (path == 1) {
+    exact::ExactRay moved = exact_copy(r);
+    for (int point = 0; point < 12; ++point) {
+      for (int j = 0; j < 3; ++j) {
+        const double side = point < 8 ? ((point >> j) & 1 ? 1.0 : -1.0) : unit(random);
+        moved.o[j] = exact::rational(r.origin[j]) +
+                     exact::rational(side) * exact::rational(std::abs(r.origin[j])) * exact::rational(0x1p-53);
+      }
+      check_ray(moved);
+    }
+  } else {
+    const auto check = [&](const exact::Rational (&eo)[3], const exact::Rational (&ev)[3]) {
+      exact::ExactRay exact_ray;
+      for (int j = 0; j < 3; ++j) {
+        exact_ray.o[j] = eo[j];
+        exact_ray.v[j] = ev[j];
+      }
+      check_ray(exact_ray);
+    };
+    for_exact_rays_within(r.origin, r.direction, k.origin_radius(r.origin), k.direction_radius(r.direction), random,
+                          check);
+  }
+}
+
 struct HitCounts {
   long hits = 0, misses = 0;
 };
@@ -1138,35 +1182,7 @@ TEST_CASE("Certified, the cylinder's brackets hold for the exact ray, for every 
     ++per_path[p];
     CAPTURE(i, p, r.origin.transpose(), r.direction.transpose(), r.t_min, r.t_max, k.origin, k.direction, hit, f.t,
             f.error);
-    const auto check_ray = [&](const exact::ExactRay& exact_ray) {
-      const exact::ExactAnswer e = exact::answer(Cylinder{}, exact_ray, r);
-      require_decided_as<Cylinder>(f, e);
-      if (hit) REQUIRE(e.part == cylinder_part(f));  // the part entered through
-    };
-    const auto check = [&](const exact::Rational (&eo)[3], const exact::Rational (&ev)[3]) {
-      exact::ExactRay exact_ray;
-      for (int j = 0; j < 3; ++j) {
-        exact_ray.o[j] = eo[j];
-        exact_ray.v[j] = ev[j];
-      }
-      check_ray(exact_ray);
-    };
-    if (p == 0) {
-      check_ray(exact_copy(r));
-    } else if (p == 1) {
-      exact::ExactRay moved = exact_copy(r);
-      for (int point = 0; point < 12; ++point) {
-        for (int j = 0; j < 3; ++j) {
-          const double side = point < 8 ? ((point >> j) & 1 ? 1.0 : -1.0) : unit(random);
-          moved.o[j] = exact::rational(r.origin[j]) +
-                       exact::rational(side) * exact::rational(std::abs(r.origin[j])) * exact::rational(0x1p-53);
-        }
-        check_ray(moved);
-      }
-    } else {
-      for_exact_rays_within(r.origin, r.direction, k.origin_radius(r.origin), k.direction_radius(r.direction), random,
-                            check);
-    }
+    require_bracket_decision(Cylinder{}, p, r, k, f, random, cylinder_part);
     if (hit) {
       ++(f.normal.z() == 0 ? side_hits : cap_hits);
       continue;
@@ -1253,10 +1269,6 @@ TEST_CASE("Certified, the cylinder's brackets at their thresholds' margins", "[c
   CHECK(decided > 60000);
   CHECK(hits > 25000);
 }
-
-/// The exact reference's part number for a cone hit the brackets decide: the side (0) or the
-/// base (5, certified_exact.hpp's face_part(2, −1)); they never decide the apex.
-int cone_part(const detail::StaticFilter& f) { return f.normal == Eigen::Vector3d(0, 0, -1) ? 5 : 0; }
 
 TEST_CASE("Certified, the cone's brackets hold for the exact ray, for every origin within u·|õ_i| and for every ray within the radii",
           "[certified][reference]") {
@@ -1381,35 +1393,7 @@ TEST_CASE("Certified, the cone's brackets hold for the exact ray, for every orig
     ++per_path[p];
     CAPTURE(i, shape_of, p, r.origin.transpose(), r.direction.transpose(), r.t_min, r.t_max, k.origin, k.direction,
             hit, f.t, f.error);
-    const auto check_ray = [&](const exact::ExactRay& exact_ray) {
-      const exact::ExactAnswer e = exact::answer(Cone{}, exact_ray, r);
-      require_decided_as<Cone>(f, e);
-      if (hit) REQUIRE(e.part == cone_part(f));  // the part entered through
-    };
-    const auto check = [&](const exact::Rational (&eo)[3], const exact::Rational (&ev)[3]) {
-      exact::ExactRay exact_ray;
-      for (int j = 0; j < 3; ++j) {
-        exact_ray.o[j] = eo[j];
-        exact_ray.v[j] = ev[j];
-      }
-      check_ray(exact_ray);
-    };
-    if (p == 0) {
-      check_ray(exact_copy(r));
-    } else if (p == 1) {
-      exact::ExactRay moved = exact_copy(r);
-      for (int point = 0; point < 12; ++point) {
-        for (int j = 0; j < 3; ++j) {
-          const double side = point < 8 ? ((point >> j) & 1 ? 1.0 : -1.0) : unit(random);
-          moved.o[j] = exact::rational(r.origin[j]) +
-                       exact::rational(side) * exact::rational(std::abs(r.origin[j])) * exact::rational(0x1p-53);
-        }
-        check_ray(moved);
-      }
-    } else {
-      for_exact_rays_within(r.origin, r.direction, k.origin_radius(r.origin), k.direction_radius(r.direction), random,
-                            check);
-    }
+    require_bracket_decision(Cone{}, p, r, k, f, random, cone_part);
     if (hit) {
       ++(cone_part(f) == 5 ? base_hits : side_hits);
       continue;

@@ -267,9 +267,9 @@ inline SphereFilterConstants sphere_relative_constants(const Transform& m, const
   return r ? sphere_filter_constants(r->rho_o, r->sigma_o, r->rho_v) : sphere_undecided_constants();
 }
 
-/// The cylinder's and the cone's radius constants: none for the identity and a translation (their bounds are
-/// folded into the filter's rounding terms), the relative form's for the others, radii of ∞
-/// (never deciding) where it cannot be formed.
+/// The cylinder's and the cone's radius constants: none for the identity and a translation
+/// (their bounds are folded into the filters' rounding terms), the relative form's for the
+/// others, radii of ∞ (never deciding) where it cannot be formed.
 inline RelativeRadii relative_constants(const Transform& m, const ObjectRayBound& bound) {
   if (m.kind() == TransformKind::identity || m.kind() == TransformKind::translation) return {};
   const RelativeRadii undecided = relative_radius_constants(0, 0, 0);
@@ -405,9 +405,9 @@ RAYFORM_INLINE CertifiedAnswer cylinder_filter_answer(const CertifiedInstance<Cy
 /// leaves undecided, near a rim, from afar or grazing, many of which it decides), then the
 /// balls; for the cone, its static filter (the entry filter, then the span filter) on the
 /// bound's radii, then the balls. Here, behind the cold call, the query's own code is what it
-/// was without it: called
-/// from the query on an undecided filter, the same code made the benign rows 0.04–0.06×
-/// slower in a scratch loop (GCC's allocation around a call site the benign rays never take).
+/// was without it: called from the query on an undecided filter, the same code made the
+/// benign rows 0.04–0.06× slower in a scratch loop (GCC's allocation around a call site the
+/// benign rays never take).
 template <class Shape>
 [[gnu::noinline, gnu::cold]] CertifiedAnswer certified_by_balls_cold(const CertifiedInstance<Shape>& prepared,
                                                                      const Ray& ray) {
@@ -425,6 +425,9 @@ template <class Shape>
     if (prepared.bound.valid) {
       const Ray object_ray = to_object_space(m.kind(), m.object_from_world(), ray);
       const bool translated = m.kind() == TransformKind::translation;
+      // Under a translation no radii, as the cylinder's: the filter's bounds for a translated
+      // origin (static_filter.hpp). Until 2026-12-24 the box's radius u·‖õ‖∞, whose input
+      // parts cost the translation row 0.9–1.4 ns in rayform bench.
       const ObjectRayRadii radii = translated ? ObjectRayRadii{} : detail::radii(ray, prepared.bound);
       const StaticFilter f = cone_static_filter(object_ray, radii.origin, radii.direction, translated);
       if (f.outcome == StaticFilter::Outcome::miss) return {};
@@ -702,11 +705,8 @@ RAYFORM_INLINE CertifiedAnswer intersect_certified(const CertifiedInstance<Shape
         f = detail::cylinder_bracket_filter<TransformKind::affine>(object_ray, slab_ro, prepared.filter);
       }
     } else if constexpr (std::is_same_v<Shape, Cone>) {
-      // Under a translation no radii, as the cylinder's: the filter's bounds for a translated
-      // origin (static_filter.hpp). Until 2026-12-24 the box's radius u·‖õ‖∞, whose input
-      // parts cost the translation row 0.9–1.4 ns in rayform bench.
-      // The brackets first (cone_bracket_filter), with the instance's relative radii under a
-      // linear transform; the static filter where they cannot decide.
+      // The brackets (cone_bracket_filter), with the instance's relative radii under a linear
+      // transform; its static filter where they cannot decide, behind the cold call.
       const bool translated = m.kind() == TransformKind::translation;
       if (m.kind() == TransformKind::identity) {
         f = detail::cone_bracket_filter<TransformKind::identity>(object_ray, prepared.filter);

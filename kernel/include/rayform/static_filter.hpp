@@ -997,6 +997,27 @@ RAYFORM_INLINE StaticFilter cylinder_static_filter(const Ray& r, double ro, doub
   return cylinder_static_filter<true>(r, 0, 0, slab_ro, k, xy_ro);
 }
 
+/// A bracket filter's entry t̃ (cylinder_bracket_filter, cone_bracket_filter), the exact one
+/// proven inside [lo, hi] = [fl(t̃ − radius), fl(t̃ + radius)] with the line outside the solid
+/// before it: the hit when [lo, hi] is inside (t_min, t_max), with that as its enclosure
+/// (filter_enclosure), a miss when lo is at t_max or beyond; false, `out` untouched, otherwise.
+RAYFORM_INLINE bool enter_bracketed(StaticFilter& out, const Ray& r, double t, double lo, double hi, double radius,
+                                    const Eigen::Vector3d& p, const Eigen::Vector3d& normal) {
+  if (lo > r.t_min && hi < r.t_max) {
+    out.outcome = StaticFilter::Outcome::hit;
+    out.t = t;
+    out.error = radius;
+    out.point = p;
+    out.normal = normal;
+    return true;
+  }
+  if (lo >= r.t_max) {
+    out.outcome = StaticFilter::Outcome::miss;
+    return true;
+  }
+  return false;
+}
+
 /// The cylinder's first filter in the certified query, by brackets: the exact crossing that
 /// the kernel's t̃ stands for is put between t_lo = fl(t̃ − R) and t_hi = fl(t̃ + R) by signs
 /// at those two doubles, rather than by bounds on the quadratic's coefficients, its roots'
@@ -1114,23 +1135,8 @@ RAYFORM_INLINE StaticFilter cylinder_bracket_filter(const Ray& r, double slab_ro
     }
     return e;
   };
-  // An entry bracketed by [lo, hi]: the hit inside (t_min, t_max), a miss at t_max or beyond.
   const auto enter = [&](double t, const Ends& e, const Eigen::Vector3d& p, const Eigen::Vector3d& normal)
-                         RAYFORM_INLINE_LAMBDA {
-    if (e.lo > r.t_min && e.hi < r.t_max) {
-      out.outcome = Outcome::hit;
-      out.t = t;
-      out.error = e.radius;  // the enclosure [fl(t̃ − R), fl(t̃ + R)] = [lo, hi] (filter_enclosure)
-      out.point = p;
-      out.normal = normal;
-      return true;
-    }
-    if (e.lo >= r.t_max) {
-      out.outcome = Outcome::miss;
-      return true;
-    }
-    return false;
-  };
+                         RAYFORM_INLINE_LAMBDA { return enter_bracketed(out, r, t, e.lo, e.hi, e.radius, p, normal); };
   if (a > 0) {
     const double b = o.x() * v.x() + o.y() * v.y();
     const double c = o.x() * o.x() + o.y() * o.y() - 1;
@@ -1426,19 +1432,8 @@ RAYFORM_INLINE StaticFilter cone_bracket_filter(const Ray& r, const RelativeRadi
   // The base's crossing for a line proven to rise by its bracket: below the base at t_lo,
   // inside the slab at t_hi.
   const auto base = [](const Ends& e) RAYFORM_INLINE_LAMBDA { return e.w_lo > e.outside && e.w_hi < e.inside; };
-  // An entry bracketed by [lo, hi]: the hit inside (t_min, t_max), a miss at t_max or beyond.
   const auto enter = [&](double at_t, const Ends& e, const Eigen::Vector3d& p, const Eigen::Vector3d& normal)
-                         RAYFORM_INLINE_LAMBDA {
-    if (e.lo > r.t_min && e.hi < r.t_max) {
-      out.outcome = Outcome::hit;
-      out.t = at_t;
-      out.error = e.radius;  // the enclosure [fl(t̃ − R), fl(t̃ + R)] = [lo, hi] (filter_enclosure)
-      out.point = p;
-      out.normal = normal;
-    } else if (e.lo >= r.t_max) {
-      out.outcome = Outcome::miss;
-    }
-  };
+                         RAYFORM_INLINE_LAMBDA { enter_bracketed(out, r, at_t, e.lo, e.hi, e.radius, p, normal); };
   const double t = q < 0 ? q / a : c / q;
   Ends side = ends(t, relative);
   bool falls = off_cone(side.s_lo, side.w_lo, side.offset) && in_cone(side.s_hi, side.w_hi, side.offset);
