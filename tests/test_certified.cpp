@@ -1296,7 +1296,7 @@ TEST_CASE("Certified, the cone's brackets hold for the exact ray, for every orig
   std::bernoulli_distribution coin(0.5), exact_part(0.3), third(1.0 / 3);
   using Outcome = detail::StaticFilter::Outcome;
   long side_hits = 0, base_hits = 0, off_line = 0, beyond = 0, other_misses = 0, per_path[3] = {0, 0, 0};
-  const auto decide = [&](int p, const Ray& r, const detail::RelativeRadii& k) {
+  const auto decide = [&](int p, const Ray& r, const detail::ConeRadii& k) {
     if (p == 0) return detail::cone_bracket_filter<TransformKind::identity>(r, k);
     if (p == 1) return detail::cone_bracket_filter<TransformKind::translation>(r, k);
     return detail::cone_bracket_filter<TransformKind::affine>(r, k);
@@ -1305,12 +1305,13 @@ TEST_CASE("Certified, the cone's brackets hold for the exact ray, for every orig
     const double theta = angle(random), sign = coin(random) ? 1 : -1;
     int b = back(random);
     const int shape_of = kind(random), p = path(random);
-    detail::RelativeRadii k;
+    detail::RelativeRadii radii;
     if (p == 2) {
-      k.linear = true;
-      k.origin = exact_part(random) ? 0.0 : std::ldexp(1.0, -relative(random));
-      k.direction = exact_part(random) ? 0.0 : std::ldexp(1.0, -relative(random));
+      radii.linear = true;
+      radii.origin = exact_part(random) ? 0.0 : std::ldexp(1.0, -relative(random));
+      radii.direction = exact_part(random) ? 0.0 : std::ldexp(1.0, -relative(random));
     }
+    detail::ConeRadii k = detail::cone_radii(radii);  // with the discriminant's constants
     double near = sign * std::ldexp(1.0, -offset(random));
     double up = (coin(random) ? 1 : -1) * std::ldexp(1.0, -offset(random));
     // About the brackets' half-width relative to the distance 2^b (2^-48 for the identity and a
@@ -1365,7 +1366,8 @@ TEST_CASE("Certified, the cone's brackets hold for the exact ray, for every orig
         d.z() = 0;
         d.normalize();
         b = 1;
-        k.origin = 0;
+        radii.origin = 0;
+        k = detail::cone_radii(radii);
         const double delta = k.direction * detail::RelativeRadii::largest(d) * (2.2 + 0.3 * (unit(random) + 1));
         target = Eigen::Vector3d(0.2 * unit(random), 0.2 * unit(random), -1 - delta);
         break;

@@ -220,14 +220,15 @@ template <class Shape>
 using FaceNormals =
     std::conditional_t<k_axial_face<Shape>, Eigen::Vector3d,
                        std::conditional_t<std::is_same_v<Shape, Box>, std::array<Eigen::Vector3d, 3>, NoFaceNormal>>;
-/// The sphere's static-filter constants (detail::SphereFilterConstants) and the cylinder's and
-/// the cone's relative radii (detail::RelativeRadii); nothing for other shapes.
+/// The sphere's static-filter constants (detail::SphereFilterConstants), the cylinder's
+/// relative radii (detail::RelativeRadii) and the cone's, with its discriminant's constants
+/// (detail::ConeRadii); nothing for other shapes.
 struct NoFilterConstants {};
 template <class Shape>
 using FilterConstants = std::conditional_t<
     std::is_same_v<Shape, Sphere>, detail::SphereFilterConstants,
-    std::conditional_t<std::is_same_v<Shape, Cylinder> || std::is_same_v<Shape, Cone>, detail::RelativeRadii,
-                       NoFilterConstants>>;
+    std::conditional_t<std::is_same_v<Shape, Cylinder>, detail::RelativeRadii,
+                       std::conditional_t<std::is_same_v<Shape, Cone>, detail::ConeRadii, NoFilterConstants>>>;
 template <class Shape>
 struct CertifiedInstance {
   Instance<Shape> instance;
@@ -306,8 +307,10 @@ CertifiedInstance<Shape> certify(const Instance<Shape>& instance) {
   } else if constexpr (std::is_same_v<Shape, Sphere>) {
     prepared.filter = detail::sphere_constants(m, prepared.bound);
   }
-  if constexpr (std::is_same_v<Shape, Cylinder> || std::is_same_v<Shape, Cone>) {
+  if constexpr (std::is_same_v<Shape, Cylinder>) {
     prepared.filter = detail::relative_constants(m, prepared.bound);
+  } else if constexpr (std::is_same_v<Shape, Cone>) {
+    prepared.filter = detail::cone_radii(detail::relative_constants(m, prepared.bound));
   }
   return prepared;
 }

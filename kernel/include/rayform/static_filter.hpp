@@ -871,6 +871,61 @@ inline RelativeRadii relative_radius_constants(double rho_o, double sigma_o, dou
   return k;
 }
 
+/// The cone's radii under a linear transform: RelativeRadii with the constants of its
+/// discriminant's bound in relative form, so that D̃ < −E_D, the brackets' miss for a line off
+/// the double cone, takes five operations over the kernel's 1-norms n_o = |õ_x| + |õ_y| +
+/// |õ_w| and n_v = |ṽ_x| + |ṽ_y| + |ṽ_w| instead of cone_bounds' input parts (about 35 a ray).
+/// cone_bounds bounds D̃'s move by E = 3·(2n_o·n_v + Δw)·Δw + 24u·(n_o·n_v)² (with the safety
+/// factor and 2^-1040 for the subnormal range), Δw = d_o·n_v + n_o·d_v + d_o·d_v, d_o and d_v
+/// twice the per-coordinate radii of (õ_x, õ_y, õ_w) and (ṽ_x, ṽ_y, ṽ_w). Those radii are at
+/// most ε_o = ρ·(‖õ‖∞ + κ) + u·|õ_w| (õ_w = fl(1 − õ_z)/2 within u·|õ_w| of (1 − õ_z)/2, and
+/// õ_z's radius halved) and ε_v = ρ_v·‖ṽ‖∞ + 2^-1075 (ṽ_w = −ṽ_z/2 rounds by 2^-1075 at most,
+/// and only when subnormal), with ρ = `origin`, κ = `kappa`, ρ_v = `direction`. Since
+/// |õ_z| ≤ 1 + |fl(1 − õ_z)|·(1 + 2u) gives ‖õ‖∞ ≤ 1 + 2(1 + 2u)·n_o, and |ṽ_z| ≤ 2|ṽ_w| +
+/// 2^-1074 gives ‖ṽ‖∞ ≤ 2n_v + 2^-1074 (ρ_v < 1):
+///   ε_o ≤ A_o·n_o + B_o,  A_o = 2ρ(1 + 2u) + u,  B_o = ρ·(1 + κ);
+///   ε_v ≤ A_v·n_v + B_v,  A_v = 2ρ_v,  B_v = 2^-1074.
+/// With Y = n_v + τ, τ = 2^-500 (so that Y² does not underflow), and X = n_o·Y ≥ n_o·n_v, each
+/// of Δw's terms is a multiple of X or Y (n_o ≤ X/τ and 1 ≤ Y/τ take the absolute parts):
+///   Δw ≤ P·X + Q·Y,  P = 2A_o + 2A_v + 4A_o·A_v + (2B_v + 4A_o·B_v)/τ,
+///                    Q = 2B_o + 4B_o·A_v + 4B_o·B_v/τ,
+/// and E grows with Δw and n_o·n_v, so
+///   E ≤ (3(2 + P)·P + 24u)·X² + 6(1 + P)·Q·X·Y + 3Q²·Y² = Y²·(K₂·n_o² + K₁·n_o + K₀).
+/// cone_radii forms K₂, K₁, K₀ once, in outward-rounded intervals, with the safety factor,
+/// which covers the few roundings of the bound's evaluation (discriminant_bound: sums and
+/// products of non-negative terms); 2^-1040 is added for the roundings in the subnormal
+/// range, as cone_bounds adds it. Overflow gives ∞ (no decision); the constants are ∞ where
+/// the radii are.
+struct ConeRadii : RelativeRadii {
+  double d_square = 0, d_linear = 0, d_one = 0;
+  RAYFORM_INLINE double discriminant_bound(double n_o, double n_v) const {
+    const double y = n_v + 0x1p-500;
+    return std::fma(y * y, std::fma(std::fma(d_square, n_o, d_linear), n_o, d_one), k_filter_safety * k_filter_tiny);
+  }
+};
+inline ConeRadii cone_radii(const RelativeRadii& radii) {
+  ConeRadii k;
+  static_cast<RelativeRadii&>(k) = radii;
+  if (!radii.linear) return k;
+  const auto upper = [](const Interval& x) {
+    return x.hi >= 0 ? x.hi : k_infinity;  // NaN: never decides
+  };
+  if (!(radii.origin < k_infinity && radii.kappa < k_infinity && radii.direction < k_infinity)) {
+    k.d_square = k.d_linear = k.d_one = k_infinity;
+    return k;
+  }
+  const Interval u(k_filter_u), one(1), two(2), three(3), four(4), six(6), safety(k_filter_safety);
+  const Interval rho(radii.origin), kappa(radii.kappa), rho_v(radii.direction), tau(0x1p-500);
+  const Interval a_o = two * rho * (one + two * u) + u, b_o = rho * (one + kappa);
+  const Interval a_v = two * rho_v, b_v(0x1p-1074);
+  const Interval p = two * a_o + two * a_v + four * a_o * a_v + (two * b_v + four * a_o * b_v) / tau;
+  const Interval q = two * b_o + four * b_o * a_v + four * b_o * b_v / tau;
+  k.d_square = upper(safety * (three * (two + p) * p + Interval(24) * u));
+  k.d_linear = upper(safety * (six * (one + p) * q));
+  k.d_one = upper(safety * (three * q * q));
+  return k;
+}
+
 /// The rounding part of the cylinder's E_D (before the safety factor), over the xy 1-norms'
 /// product n_ov = n_o·n_v, n_v and W = |w̃| (the derivation: docs/accuracy.md, "the cylinder's
 /// discriminant"); cylinder_static_filter adds the input part, and its identity and
@@ -1361,7 +1416,7 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
 ///   max(fl(W·(1 − 6u) − C), 0), ⇒ |p*_xy| < |w*| (2^-510 keeps P² normal and covers the
 ///   subnormal terms); W = 1 exactly for the base's disk.
 template <TransformKind Kind>
-RAYFORM_INLINE StaticFilter cone_bracket_filter(const Ray& r, const RelativeRadii& k) {
+RAYFORM_INLINE StaticFilter cone_bracket_filter(const Ray& r, const ConeRadii& k) {
   constexpr bool translated = Kind == TransformKind::translation;
   constexpr bool linear = Kind != TransformKind::identity && !translated;
   using Outcome = StaticFilter::Outcome;
@@ -1377,7 +1432,15 @@ RAYFORM_INLINE StaticFilter cone_bracket_filter(const Ray& r, const RelativeRadi
   const double m_xy = o.x() * v.y() - o.y() * v.x();
   const double discriminant = m_xw * m_xw + m_yw * m_yw - m_xy * m_xy;
   if (discriminant < 0) {
-    if (discriminant < -cone_bounds(r, r_o, r_v, translated).d) out.outcome = Outcome::miss;
+    double e_d;
+    if constexpr (linear) {
+      const double n_o = std::abs(o.x()) + std::abs(o.y()) + std::abs(ow);
+      const double n_v = std::abs(v.x()) + std::abs(v.y()) + std::abs(vw);
+      e_d = k.discriminant_bound(n_o, n_v);
+    } else {
+      e_d = cone_bounds(r, 0, 0, translated).d;
+    }
+    if (discriminant < -e_d) out.outcome = Outcome::miss;
     return out;
   }
   if (!linear && v.z() != 0 && std::abs(v.z()) < 0x1p-1021) return out;  // ṽ_w may round
