@@ -1280,8 +1280,10 @@ TEST_CASE("Certified, the cone's brackets hold for the exact ray, for every orig
   // 2^-56 off it along its normal, in the tangent plane's directions), aimed at the base's rim
   // moved in or out and up or down, at the infinite cone just above or below the base's
   // plane, at the base near its edge, near the apex, through the other nappe, steep enough
-  // for a < 0 (|v_xy| < |v_z|/2) through the base or the apex's region, and through the
-  // solid; and lines grazing or at a rim within a few bracket widths, where the thresholds'
+  // for a < 0 (|v_xy| < |v_z|/2) through the base or the apex's region, through the solid,
+  // and horizontal from near the apex, just off the double cone or just into it (where the
+  // linear path's E_D rests on its terms in n_v alone); and lines grazing or at a rim within
+  // a few bracket widths, where the thresholds'
   // margins decide. Origins 2^0 to 2^40 back, directions scaled by 2^-20 to 2^20, a third of
   // the hits asked again with t_max or t_min 2^-30 to 2^-52 of t from the entry. Each decision
   // against exact::answer in rationals: the same hit or miss, the enclosure around the exact
@@ -1291,11 +1293,12 @@ TEST_CASE("Certified, the cone's brackets hold for the exact ray, for every orig
   std::mt19937_64 random(20261225);
   std::uniform_real_distribution<double> unit(-1, 1), angle(-3.14159, 3.14159), height(-0.9, 0.9),
       upper(1.05, 3.0);
-  std::uniform_int_distribution<int> offset(1, 56), back(0, 40), scale(-20, 20), relative(24, 55), kind(0, 11),
+  std::uniform_int_distribution<int> offset(1, 56), back(0, 40), scale(-20, 20), relative(24, 55), kind(0, 12),
       near_end(30, 52), path(0, 2), within(-4, 4), flat(1, 40);
   std::bernoulli_distribution coin(0.5), exact_part(0.3), third(1.0 / 3);
   using Outcome = detail::StaticFilter::Outcome;
   long side_hits = 0, base_hits = 0, off_line = 0, beyond = 0, other_misses = 0, per_path[3] = {0, 0, 0};
+  long off_near_apex = 0;  // off_line's lines from near the apex (case 12) on the linear path
   const auto decide = [&](int p, const Ray& r, const detail::ConeRadii& k) {
     if (p == 0) return detail::cone_bracket_filter<TransformKind::identity>(r, k);
     if (p == 1) return detail::cone_bracket_filter<TransformKind::translation>(r, k);
@@ -1372,6 +1375,15 @@ TEST_CASE("Certified, the cone's brackets hold for the exact ray, for every orig
         target = Eigen::Vector3d(0.2 * unit(random), 0.2 * unit(random), -1 - delta);
         break;
       }
+      case 12: {  // horizontal, just off the double cone or just into it near the apex, from
+                  // near the apex (n_o small, where E_D's terms in n_v alone decide)
+        const int e = 4 + b % 12;
+        const double w0 = std::ldexp(1.0, -e), out = 1 + sign * std::ldexp(1.0, -offset(random));
+        target = Eigen::Vector3d(w0 * out * std::cos(theta), w0 * out * std::sin(theta), 1 - 2 * w0);
+        d = Eigen::Vector3d(-std::sin(theta), std::cos(theta), 0);
+        b = -e - 2;
+        break;
+      }
       default: {  // through the solid
         const double z = height(random), w = (1 - z) / 2 * 0.9 * (unit(random) + 1) / 2;
         target = Eigen::Vector3d(w * std::cos(theta), w * std::sin(theta), z);
@@ -1408,6 +1420,7 @@ TEST_CASE("Certified, the cone's brackets hold for the exact ray, for every orig
     unbounded.t_max = std::numeric_limits<double>::infinity();
     if (m_xw * m_xw + m_yw * m_yw - m_xy * m_xy < 0) {
       ++off_line;
+      if (shape_of == 12 && p == 2) ++off_near_apex;
     } else if (decide(p, unbounded, k).outcome == Outcome::hit) {
       ++beyond;
     } else {
@@ -1421,21 +1434,25 @@ TEST_CASE("Certified, the cone's brackets hold for the exact ray, for every orig
   // t_lo ≥ the side's t_hi, the other nappe's miss for any a, the a < 0 miss without the exit
   // below the base, the side's entry without g's signs or with one of them, t̃ against t_min or
   // t_max in place of the bracket's ends, D̃ < 0 a miss without E_D or with the identity's E_D
-  // under a linear transform, or the retry's enclosure at the first width (each checked; the
-  // margins of g's thresholds, the next test). Not with: a translation's u·|õ_z|/2 dropped
+  // under a linear transform, ConeRadii's bound with the radius part of K₂ dropped or its
+  // terms in n_v alone (K₁, K₀) dropped, or the retry's enclosure at the first width (each
+  // checked; the margins of g's thresholds, the next test). Not with: a translation's u·|õ_z|/2 dropped
   // from e_w or w > 0 tested against 0 for m (terms below what the rays' roundings reach);
   // the base's w tested at t_hi only, its miss without the side's sign change, the other
   // nappe's miss for a > −E_a, or the a < 0 miss without the exit's sign change (the kernel's
   // roots and crossings are far more accurate than the brackets are wide, so those checks
   // are what proves the decision, not what the suites' rays need); nor the base's test taken
-  // for every ṽ_z (its bracket proves v_z > 0 itself).
-  // Coverage with this seed: 1875 side and 590 base hits; misses: 254 off the double cone,
-  // 189 at t_max or beyond, 1044 otherwise; decided on the identity's path 1630 times, the
-  // translation's 1470, the linear one's 852.
-  CAPTURE(side_hits, base_hits, off_line, beyond, other_misses, per_path[0], per_path[1], per_path[2]);
+  // for every ṽ_z (its bracket proves v_z > 0 itself); nor ConeRadii's constants halved, or
+  // K₁ a sixth of itself (the slack of ‖õ‖∞ ≤ 1 + 2(1 + 2u)·n_o for these origins).
+  // Coverage with this seed: 1787 side and 533 base hits; misses: 438 off the double cone (43
+  // of them from near the apex on the linear path, case 12), 159 at t_max or beyond, 904
+  // otherwise; decided on the identity's path 1527 times, the translation's 1454, the linear
+  // one's 840.
+  CAPTURE(side_hits, base_hits, off_line, off_near_apex, beyond, other_misses, per_path[0], per_path[1], per_path[2]);
   CHECK(side_hits > 1000);
   CHECK(base_hits > 300);
   CHECK(off_line > 200);
+  CHECK(off_near_apex > 20);
   CHECK(beyond > 50);
   CHECK(other_misses > 300);
   for (const long n : per_path) CHECK(n > 500);
