@@ -880,11 +880,12 @@ inline RelativeRadii relative_radius_constants(double rho_o, double sigma_o, dou
 /// twice the per-coordinate radii of (õ_x, õ_y, õ_w) and (ṽ_x, ṽ_y, ṽ_w). Those radii are at
 /// most ε_o = ρ·(‖õ‖∞ + κ) + u·|õ_w| (õ_w = fl(1 − õ_z)/2 within u·|õ_w| of (1 − õ_z)/2, and
 /// õ_z's radius halved) and ε_v = ρ_v·‖ṽ‖∞ + 2^-1075 (ṽ_w = −ṽ_z/2 rounds by 2^-1075 at most,
-/// and only when subnormal), with ρ = `origin`, κ = `kappa`, ρ_v = `direction`. Since
+/// and only when subnormal), with ρ = `origin`, κ = `kappa`, ρ_v = `direction`. Here
 /// |õ_z| ≤ 1 + |fl(1 − õ_z)|·(1 + 2u) gives ‖õ‖∞ ≤ 1 + 2(1 + 2u)·n_o, and |ṽ_z| ≤ 2|ṽ_w| +
-/// 2^-1074 gives ‖ṽ‖∞ ≤ 2n_v + 2^-1074 (ρ_v < 1):
+/// 2^-1074 gives ‖ṽ‖∞ ≤ 2n_v + 2^-1074. With ρ_v < 1 (relative_ray_bound's α_v‖A‖ < 1/2
+/// gives it; cone_radii makes the constants ∞ otherwise):
 ///   ε_o ≤ A_o·n_o + B_o,  A_o = 2ρ(1 + 2u) + u,  B_o = ρ·(1 + κ);
-///   ε_v ≤ A_v·n_v + B_v,  A_v = 2ρ_v,  B_v = 2^-1074.
+///   ε_v ≤ A_v·n_v + B_v,  A_v = 2ρ_v,  B_v = 2^-1073 (≥ ρ_v·2^-1074 + 2^-1075).
 /// With Y = n_v + τ, τ = 2^-500 (so that Y² does not underflow), and X = n_o·Y ≥ n_o·n_v, each
 /// of Δw's terms is a multiple of X or Y (n_o ≤ X/τ and 1 ≤ Y/τ take the absolute parts):
 ///   Δw ≤ P·X + Q·Y,  P = 2A_o + 2A_v + 4A_o·A_v + (2B_v + 4A_o·B_v)/τ,
@@ -910,14 +911,14 @@ inline ConeRadii cone_radii(const RelativeRadii& radii) {
   const auto upper = [](const Interval& x) {
     return x.hi >= 0 ? x.hi : k_infinity;  // NaN: never decides
   };
-  if (!(radii.origin < k_infinity && radii.kappa < k_infinity && radii.direction < k_infinity)) {
+  if (!(radii.origin < k_infinity && radii.kappa < k_infinity && radii.direction < 1)) {  // B_v needs ρ_v < 1
     k.d_square = k.d_linear = k.d_one = k_infinity;
     return k;
   }
   const Interval u(k_filter_u), one(1), two(2), three(3), four(4), six(6), safety(k_filter_safety);
   const Interval rho(radii.origin), kappa(radii.kappa), rho_v(radii.direction), tau(0x1p-500);
   const Interval a_o = two * rho * (one + two * u) + u, b_o = rho * (one + kappa);
-  const Interval a_v = two * rho_v, b_v(0x1p-1074);
+  const Interval a_v = two * rho_v, b_v(0x1p-1073);
   const Interval p = two * a_o + two * a_v + four * a_o * a_v + (two * b_v + four * a_o * b_v) / tau;
   const Interval q = two * b_o + four * b_o * a_v + four * b_o * b_v / tau;
   k.d_square = upper(safety * (three * (two + p) * p + Interval(24) * u));
