@@ -892,11 +892,11 @@ inline RelativeRadii relative_radius_constants(double rho_o, double sigma_o, dou
 ///                    Q = 2B_o + 4B_o·A_v + 4B_o·B_v/τ,
 /// and E grows with Δw and n_o·n_v, so
 ///   E ≤ (3(2 + P)·P + 24u)·X² + 6(1 + P)·Q·X·Y + 3Q²·Y² = Y²·(K₂·n_o² + K₁·n_o + K₀).
-/// cone_radii forms K₂, K₁, K₀ once, in outward-rounded intervals, with the safety factor,
-/// which covers the few roundings of the bound's evaluation (discriminant_bound: sums and
-/// products of non-negative terms); 2^-1040 is added for the roundings in the subnormal
-/// range, as cone_bounds adds it. Overflow gives ∞ (no decision); the constants are ∞ where
-/// the radii are.
+/// cone_radii forms K₂, K₁, K₀ (d_square, d_linear, d_one) once, in outward-rounded
+/// intervals, with the safety factor, which covers the few roundings of the bound's
+/// evaluation (discriminant_bound: sums and products of non-negative terms); 2^-1040 is added
+/// for the roundings in the subnormal range, as cone_bounds adds it. Overflow gives ∞ (no
+/// decision); the constants are ∞ where the radii are.
 struct ConeRadii : RelativeRadii {
   double d_square = 0, d_linear = 0, d_one = 0;
   RAYFORM_INLINE double discriminant_bound(double n_o, double n_v) const {
