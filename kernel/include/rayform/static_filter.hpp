@@ -1401,7 +1401,8 @@ RAYFORM_INLINE StaticFilter cone_static_filter(const Ray& r, double ro, double r
 ///   has w < 0, a miss; for a < 0 and v_z > 0 (ã < −E_a, ṽ_z > r_v) t* is t₂*, the solid's
 ///   nappe holds (−∞, t₁*] (w falls), and g rising through 0 at t̃' with w* > 1 at both of its
 ///   ends puts that piece below the base: a miss.
-/// - D̃ < −E_D (cone_bounds, with the radii r_o and r_v) is cone_static_filter's miss.
+/// - D̃ < −E_D is cone_static_filter's miss: cone_bounds' E_D for the identity and a
+///   translation, its relative form (ConeRadii::discriminant_bound) under a linear transform.
 ///   Everything else (tangency, the apex, a ray from inside, an entry at t_min, ṽ_z below
 ///   2^-1021 under the identity or a translation, whose half may round) is undecided:
 ///   cone_static_filter, the caller's.
@@ -1425,6 +1426,8 @@ RAYFORM_INLINE StaticFilter cone_bracket_filter(const Ray& r, const ConeRadii& k
   const Eigen::Vector3d& o = r.origin;
   const Eigen::Vector3d& v = r.direction;
   StaticFilter out;
+  // The radii before the quadratic (placed after the off-cone miss, which takes none, GCC
+  // compiled the rigid query's hits to 401 instructions against 393, cachegrind).
   const double r_o = linear ? k.origin_radius(o) : 0.0, r_v = linear ? k.direction_radius(v) : 0.0;
   // The kernel's quadratic (Cone::intersect).
   const double ow = (1 - o.z()) / 2, vw = -v.z() / 2;
