@@ -1458,6 +1458,32 @@ TEST_CASE("Certified, the cone's brackets hold for the exact ray, for every orig
   for (const long n : per_path) CHECK(n > 500);
 }
 
+TEST_CASE("Certified, ConeRadii's discriminant constants are never-deciding where B_v's premise fails",
+          "[certified]") {
+  // B_v = 2^-1073 covers ρ_v·2^-1074 + 2^-1075 only for ρ_v < 1 (static_filter.hpp): at ρ_v = 1
+  // the constants are ∞, and a line off the double cone is then left undecided; below it they
+  // are finite and that line is a decided miss.
+  detail::RelativeRadii radii;
+  radii.linear = true;
+  radii.origin = 0x1p-40;
+  radii.direction = 1;
+  const detail::ConeRadii refused = detail::cone_radii(radii);
+  CHECK_FALSE(refused.d_square < std::numeric_limits<double>::infinity());
+  CHECK_FALSE(refused.d_linear < std::numeric_limits<double>::infinity());
+  CHECK_FALSE(refused.d_one < std::numeric_limits<double>::infinity());
+  radii.direction = 0x1p-40;
+  const detail::ConeRadii kept = detail::cone_radii(radii);
+  // With ρ = ρ_v = 2^-40: P ≈ 8·2^-40 and Q ≈ 2^-39, so K₂ ≈ 6P ≈ 4.4e-11 and K₀ = 3Q² ≈ 1e-23.
+  CHECK(kept.d_square < 1e-10);
+  CHECK(kept.d_one < 1e-20);
+  // From (3, 0, 0) along y, in the plane w = 1/2: m_yw = −1/2, m_xy = 3, D̃ = 1/4 − 9 < 0, off
+  // the double cone by far more than the finite bound.
+  const Ray off{Eigen::Vector3d(3, 0, 0), Eigen::Vector3d(0, 1, 0)};
+  CHECK(detail::cone_bracket_filter<TransformKind::affine>(off, refused).outcome ==
+        detail::StaticFilter::Outcome::undecided);
+  CHECK(detail::cone_bracket_filter<TransformKind::affine>(off, kept).outcome == detail::StaticFilter::Outcome::miss);
+}
+
 TEST_CASE("Certified, the cone's brackets at their thresholds' margins", "[certified][reference]") {
   // cone_bracket_filter<identity> on exact rays made so that the signs at a bracket's ends
   // are within a few u of deciding: lines in the side's tangent plane at a height inside the
